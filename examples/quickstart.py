@@ -1,0 +1,45 @@
+"""
+Quickstart: train OMNetSAC on Pendulum-v1 for a few thousand steps, log to TensorBoard, evaluate.
+
+    python examples/quickstart.py                 # 3000 env steps, about 3-4 minutes on 2 CPU cores
+    python examples/quickstart.py --steps 300000 --env Hopper-v4   # the paper's budget
+"""
+
+import argparse
+from pathlib import Path
+
+import gymnasium as gym
+from stable_baselines3.common.evaluation import evaluate_policy
+
+from sb3_omnet import OMNetSAC
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--env", default="Pendulum-v1")
+    parser.add_argument("--steps", type=int, default=3000)
+    parser.add_argument("--learning-starts", type=int, default=1000)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--logdir", default="runs")
+    args = parser.parse_args()
+
+    model = OMNetSAC(
+        "OMNetSACPolicy",
+        args.env,
+        learning_starts=args.learning_starts,
+        policy_kwargs=dict(n_subnets=5, sparsity=0.5),  # the paper's settings (also the defaults)
+        tensorboard_log=args.logdir,
+        seed=args.seed,
+        verbose=1,
+    )
+    model.learn(args.steps, tb_log_name=f"OMNetSAC_{args.env}")
+    mean_return, std_return = evaluate_policy(model, gym.make(args.env), n_eval_episodes=10, deterministic=True)
+    print(f"evaluation over 10 deterministic episodes: {mean_return:.1f} +/- {std_return:.1f}")
+    saved = Path(args.logdir) / f"omnet_{args.env}.zip"
+    model.save(saved)
+    print(f"TensorBoard logs: {Path(model.logger.get_dir()).resolve()}  (view with: tensorboard --logdir {args.logdir})")
+    print(f"model saved to {saved.resolve()}")
+
+
+if __name__ == "__main__":
+    main()

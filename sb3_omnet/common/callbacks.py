@@ -1,0 +1,36 @@
+"""Callbacks of the subnet actor: OMNet draws one actor subnet per rollout episode (Section 3.3)."""
+
+import numpy as np
+import torch as th
+from stable_baselines3.common.callbacks import BaseCallback
+
+
+class SubnetEpisodeCallback(BaseCallback):
+    """
+    At the end of each episode of each env (random warm-up episodes included), log which actor subnet
+    drove it and draw the subnet that drives that env's next episode. ``OMNetSAC.learn`` adds it to the
+    user's callbacks by itself.
+
+    Logged: ``subnets/rollout_episodes_<k>`` (episodes driven by subnet k so far) and
+    ``subnets/ep_rew_mean_<k>`` (mean return of those episodes since the last log dump).
+
+    :param verbose: verbosity level
+    """
+
+    def _on_step(self) -> bool:
+        actor = self.model.actor  # type: ignore[attr-defined]
+        dones = np.flatnonzero(self.locals["dones"])
+        if len(dones) == 0 or actor.subnet is None:
+            return True
+        envs = th.as_tensor(dones, device=actor.subnet.device)
+        finished = actor.subnet[envs].tolist()  # one small host copy per finished episode
+        counts = self.model.rollout_episode_counts  # type: ignore[attr-defined]
+        for env, subnet in zip(dones, finished):
+            counts[subnet] += 1
+            episode = self.locals["infos"][env].get("episode")
+            if episode is not None:
+                self.logger.record_mean(f"subnets/ep_rew_mean_{subnet}", float(episode["r"]))
+        for subnet, count in enumerate(counts):
+            self.logger.record(f"subnets/rollout_episodes_{subnet}", int(count))
+        actor.subnet[envs] = actor.draw_subnets(len(dones))
+        return True

@@ -1,0 +1,432 @@
+"""
+The high-replay-ratio SAC core that OMNetSAC, REDQ, DroQ, SAC-20 and the single-critic variants share.
+
+One env step runs ``gradient_steps`` critic updates (the replay ratio) and one actor + entropy update per
+``policy_delay`` critic updates, as REDQ does. The critic is an ensemble evaluated in batched passes;
+the algorithms differ only in how that ensemble is built (separate weights, dropout, or masked views of
+ONE network) and in three rules applied to it at every gradient step:
+
+- ``n_updated_critics``: how many random members receive the TD loss (all for SAC/REDQ, one for OMNet);
+- ``n_target_critics``: the TD target is the min over a random subset of that many distinct members;
+- ``actor_q_reduction``: the actor maximises the mean (or the min) of ALL members' Q.
+
+The whole update step reads top to bottom in :meth:`EnsembleSAC.train`.
+"""
+
+from typing import Any, ClassVar, Literal, NamedTuple
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3 import SAC
+from stable_baselines3.common.buffers import ReplayBuffer
+from stable_baselines3.common.noise import ActionNoise
+from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.type_aliases import GymEnv, Schedule
+
+from sb3_omnet.common.optim import polyak_update_, subnet_step
+from sb3_omnet.common.policies import EnsembleActor, EnsembleCritic, EnsembleSACPolicy
+
+ActorQReduction = Literal["mean", "min"]
+
+
+class Batches(NamedTuple):
+    """The minibatches of one env step, sampled in one go: every tensor is ``(gradient_steps, batch, ...)``."""
+
+    observations: th.Tensor
+    actions: th.Tensor
+    next_observations: th.Tensor
+    rewards: th.Tensor
+    dones: th.Tensor
+    discounts: th.Tensor | float
+
+
+class Draws(NamedTuple):
+    """Random member indices for every gradient step of one env step (``None``: all members / dense actor)."""
+
+    updated: th.Tensor | None  # (G, n_updated_critics): critic members trained
+    target: th.Tensor | None  # (G, n_target_critics): members whose min is the TD target
+    next_action: th.Tensor | None  # (G, 1): actor subnet that gives a' in the TD target
+    actor: th.Tensor | None  # (G, 1): actor subnet trained by the actor loss
+
+
+def _distinct_indices(rows: int, n: int, k: int, device: th.device) -> th.Tensor:
+    """``rows`` independent draws of ``k`` distinct indices out of ``n`` (uniform, without replacement)."""
+    if k == 1:
+        return th.randint(n, (rows, 1), device=device)
+    return th.rand(rows, n, device=device).argsort(dim=1)[:, :k]
+
+
+def _is_int(value: Any) -> bool:
+    return isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
+
+
+def _check(condition: bool, name: str, value: Any, allowed: str) -> None:
+    if not condition:
+        raise ValueError(f"{name}={value!r} is not allowed: {allowed}")
+
+
+class EnsembleSAC(SAC):
+    """
+    High-replay-ratio SAC over a critic ensemble evaluated in batched passes (see the module docstring).
+
+    :param policy: the policy class or alias (``"MlpPolicy"``)
+    :param env: the environment or its registered id
+    :param learning_rate: Adam learning rate of actor, critic and entropy coefficient (or a schedule)
+    :param buffer_size: replay buffer size
+    :param learning_starts: env steps of uniform random actions before the first update
+    :param batch_size: minibatch size of every gradient step
+    :param tau: Polyak coefficient of the target critic, updated after every critic update
+    :param gamma: discount factor
+    :param train_freq: update the model every ``train_freq`` env steps (SB3 semantics)
+    :param gradient_steps: critic updates per ``train_freq`` (the replay ratio; -1: one per env step collected)
+    :param policy_delay: one actor and entropy-coefficient update per ``policy_delay`` critic updates
+    :param n_updated_critics: members trained by each critic update (``None``: all)
+    :param n_target_critics: the TD target is the min over this many distinct random members (``None``: all)
+    :param actor_q_reduction: how the actor loss combines the Q of ALL members: ``"mean"`` or ``"min"``
+    :param masked_updates: for masked (subnet) networks, restrict each optimizer step to the trained
+        subnet's weights and their optimizer moments (see :func:`sb3_omnet.common.optim.subnet_step`)
+    :param action_noise: optional exploration noise added to the actions
+    :param replay_buffer_class: replay buffer class (SB3's ``ReplayBuffer`` by default)
+    :param replay_buffer_kwargs: its keyword arguments
+    :param optimize_memory_usage: SB3's memory-saving replay buffer variant
+    :param n_steps: n-step returns (SB3 semantics)
+    :param ent_coef: entropy coefficient, ``"auto"`` (learned, from 1.0), ``"auto_<init>"`` or a float
+    :param target_update_interval: update the target critic every this many critic updates
+    :param target_entropy: target entropy of the learned coefficient (``"auto"``: ``-action_dim``)
+    :param stats_window_size: episodes averaged in the rollout logs
+    :param tensorboard_log: TensorBoard log folder (``None``: no TensorBoard)
+    :param policy_kwargs: keyword arguments of the policy
+    :param verbose: 0 silent, 1 info, 2 debug
+    :param seed: seed of every random generator (masks included)
+    :param device: ``"cpu"``, ``"cuda"`` or ``"auto"``
+    :param _init_setup_model: build the networks now (SB3 internal)
+    """
+
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": EnsembleSACPolicy}
+    policy: EnsembleSACPolicy
+    actor: EnsembleActor  # type: ignore[assignment]
+    critic: EnsembleCritic  # type: ignore[assignment]
+    critic_target: EnsembleCritic  # type: ignore[assignment]
+
+    def __init__(
+        self,
+        policy: str | type[EnsembleSACPolicy],
+        env: GymEnv | str,
+        learning_rate: float | Schedule = 3e-4,
+        buffer_size: int = 1_000_000,
+        learning_starts: int = 5000,
+        batch_size: int = 256,
+        tau: float = 0.005,
+        gamma: float = 0.99,
+        train_freq: int | tuple[int, str] = 1,
+        gradient_steps: int = 20,
+        policy_delay: int = 20,
+        n_updated_critics: int | None = None,
+        n_target_critics: int | None = 2,
+        actor_q_reduction: ActorQReduction = "mean",
+        masked_updates: bool = True,
+        action_noise: ActionNoise | None = None,
+        replay_buffer_class: type[ReplayBuffer] | None = None,
+        replay_buffer_kwargs: dict[str, Any] | None = None,
+        optimize_memory_usage: bool = False,
+        n_steps: int = 1,
+        ent_coef: str | float = "auto",
+        target_update_interval: int = 1,
+        target_entropy: str | float = "auto",
+        stats_window_size: int = 100,
+        tensorboard_log: str | None = None,
+        policy_kwargs: dict[str, Any] | None = None,
+        verbose: int = 0,
+        seed: int | None = None,
+        device: th.device | str = "auto",
+        _init_setup_model: bool = True,
+    ) -> None:
+        check_algorithm_args(locals())
+        # SAC.__init__ would assert on the action space; the space checks live in _setup_model (ValueError)
+        OffPolicyAlgorithm.__init__(
+            self,
+            policy,
+            env,
+            learning_rate,
+            buffer_size,
+            learning_starts,
+            batch_size,
+            tau,
+            gamma,
+            train_freq,
+            gradient_steps,
+            action_noise,
+            replay_buffer_class=replay_buffer_class,
+            replay_buffer_kwargs=replay_buffer_kwargs,
+            optimize_memory_usage=optimize_memory_usage,
+            n_steps=n_steps,
+            policy_kwargs=policy_kwargs,
+            stats_window_size=stats_window_size,
+            tensorboard_log=tensorboard_log,
+            verbose=verbose,
+            device=device,
+            seed=seed,
+            support_multi_env=True,
+        )
+        self.target_entropy = target_entropy
+        self.log_ent_coef: th.Tensor | None = None
+        self.ent_coef = ent_coef
+        self.target_update_interval = target_update_interval
+        self.ent_coef_optimizer: th.optim.Adam | None = None
+        self.policy_delay = policy_delay
+        self.n_updated_critics = n_updated_critics
+        self.n_target_critics = n_target_critics
+        self.actor_q_reduction = actor_q_reduction
+        self.masked_updates = masked_updates
+        if _init_setup_model:
+            self._setup_model()
+
+    def _setup_model(self) -> None:
+        for name, space in (("action_space", self.action_space), ("observation_space", self.observation_space)):
+            if not isinstance(space, spaces.Box):
+                raise ValueError(f"{name}={space} is not supported by {type(self).__name__}: it needs a gymnasium Box space")
+        super()._setup_model()
+        n_members = self.critic.n_members
+        for name in ("n_updated_critics", "n_target_critics"):
+            value = getattr(self, name)
+            _check(value is None or value <= n_members, name, value, f"the critic ensemble has {n_members} member(s)")
+        # parameter lists for the fused Polyak update (masks are buffers: identical in both, never averaged)
+        self._target_params: list[th.Tensor] = list(self.critic_target.parameters())
+        self._source_params: list[th.Tensor] = list(self.critic.parameters())
+        self.critic_update_counts = th.zeros(n_members, dtype=th.long, device=self.device)
+        self.actor_update_counts = th.zeros(self.actor.n_subnets, dtype=th.long, device=self.device)
+
+    def _excluded_save_params(self) -> list[str]:
+        return [*super()._excluded_save_params(), "_target_params", "_source_params"]
+
+    def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
+        state_dicts, variables = super()._get_torch_save_params()
+        return state_dicts, [*variables, "critic_update_counts", "actor_update_counts"]
+
+    def _sample_batches(self, gradient_steps: int, batch_size: int) -> Batches:
+        """Sample the minibatches of all ``gradient_steps`` in one call and one host-to-device copy."""
+        assert self.replay_buffer is not None
+        data = self.replay_buffer.sample(gradient_steps * batch_size, env=self._vec_normalize_env)
+
+        def split(t: th.Tensor) -> th.Tensor:
+            return t.view(gradient_steps, batch_size, *t.shape[1:])
+
+        discounts = self.gamma if data.discounts is None else split(data.discounts)
+        assert isinstance(data.observations, th.Tensor) and isinstance(data.next_observations, th.Tensor)
+        return Batches(
+            split(data.observations),
+            split(data.actions),
+            split(data.next_observations),
+            split(data.rewards),
+            split(data.dones),
+            discounts,
+        )
+
+    def _draw_members(self, gradient_steps: int) -> Draws:
+        """Draw every member index the next ``gradient_steps`` updates use, in a few device calls."""
+        n, device = self.critic.n_members, self.device
+
+        def subset(k: int | None) -> th.Tensor | None:
+            return None if k is None or k == n else _distinct_indices(gradient_steps, n, k, device)
+
+        actor_subnets = None
+        if self.actor.has_subnets:
+            actor_subnets = th.randint(self.actor.n_subnets, (2, gradient_steps, 1), device=device)
+        return Draws(
+            subset(self.n_updated_critics),
+            subset(self.n_target_critics),
+            None if actor_subnets is None else actor_subnets[0],
+            None if actor_subnets is None else actor_subnets[1],
+        )
+
+    def _resample_infinite_masks(self) -> None:
+        """With ``n_subnets=None``: fresh masks for this gradient step (the target critic shares them)."""
+        for net in (self.critic.q_net, self.actor.mlp):
+            if net.masked and net.masked_weights()[0][1].infinite:
+                net.resample_masks_()
+        for (_, target_masks), (_, masks) in zip(
+            self.critic_target.q_net.masked_weights(), self.critic.q_net.masked_weights()
+        ):
+            if masks.infinite:
+                target_masks.masks.copy_(masks.masks)
+
+    def _optimizer_step(self, optimizer: th.optim.Optimizer, net: Any, members: th.Tensor | None) -> None:
+        if self.masked_updates and members is not None and net.masked:
+            subnet_step(optimizer, net.masked_weights(), members)
+        else:
+            optimizer.step()
+
+    def train(self, gradient_steps: int, batch_size: int = 64) -> None:
+        self.policy.set_training_mode(True)
+        optimizers: list[th.optim.Optimizer] = [self.actor.optimizer, self.critic.optimizer]
+        if self.ent_coef_optimizer is not None:
+            optimizers.append(self.ent_coef_optimizer)
+        self._update_learning_rate(optimizers)
+
+        batches = self._sample_batches(gradient_steps, batch_size)
+        draws = self._draw_members(gradient_steps)
+        infinite = any(m.infinite for _, m in self.critic.q_net.masked_weights() + self.actor.mlp.masked_weights())
+        critic_losses: list[th.Tensor] = []
+        actor_stats: list[th.Tensor] = []  # per actor update: actor loss, entropy-coefficient loss, Q std
+
+        for step in range(gradient_steps):
+            if infinite:
+                self._resample_infinite_masks()
+            obs, actions = batches.observations[step], batches.actions[step]
+            discounts = batches.discounts if isinstance(batches.discounts, float) else batches.discounts[step]
+            ent_coef = self._ent_coef()
+
+            # TD target: a' from one actor subnet, min over a random subset of target members
+            with th.no_grad():
+                pick = None if draws.next_action is None else draws.next_action[step]
+                next_actions, next_log_prob = self.actor.action_log_prob(batches.next_observations[step], pick)
+                pick = None if draws.target is None else draws.target[step]
+                next_q = self.critic_target.all_q_values(batches.next_observations[step], next_actions, pick)
+                next_q = next_q.min(dim=0).values - ent_coef * next_log_prob.view(-1, 1)
+                # dones exclude time-limit truncations (SB3's buffer), so truncation keeps the bootstrap
+                target_q = batches.rewards[step] + (1 - batches.dones[step]) * discounts * next_q
+
+            # critic loss: sum over the trained members of their MSE (REDQ's loss; one member for OMNet)
+            updated = None if draws.updated is None else draws.updated[step]
+            current_q = self.critic.all_q_values(obs, actions, updated)
+            critic_loss = (current_q - target_q).pow(2).mean(dim=(1, 2)).sum()
+            self.critic.optimizer.zero_grad(set_to_none=True)
+            critic_loss.backward()
+            critic_losses.append(critic_loss.detach())
+
+            # actor + entropy update, on this minibatch, with the critic as it was before its step (REDQ)
+            actor_step = (self._n_updates + step + 1) % self.policy_delay == 0
+            if actor_step:
+                subnet = None if draws.actor is None else draws.actor[step]
+                actor_stats.append(self._actor_update(obs, subnet, ent_coef))
+
+            self._optimizer_step(self.critic.optimizer, self.critic.q_net, updated)
+            if actor_step:
+                self._optimizer_step(self.actor.optimizer, self.actor.mlp, subnet)
+            if (self._n_updates + step + 1) % self.target_update_interval == 0:
+                polyak_update_(self._target_params, self._source_params, self.tau)
+
+        self._count_updates(draws, gradient_steps, len(actor_stats))
+        self._n_updates += gradient_steps
+        self._log_train(critic_losses, actor_stats)
+
+    def _ent_coef(self) -> th.Tensor:
+        if self.log_ent_coef is not None:
+            return th.exp(self.log_ent_coef.detach())
+        return self.ent_coef_tensor
+
+    def _actor_update(self, obs: th.Tensor, subnet: th.Tensor | None, ent_coef: th.Tensor) -> th.Tensor:
+        """
+        Actor loss ``mean(alpha log pi(a|s) - reduce_k Q_k(s, a))`` over ALL critic members in one pass,
+        with the critic's parameters detached (no gradient into the critic), then the entropy coefficient.
+        Computes the gradients and steps the entropy coefficient; the caller steps the actor.
+
+        :return: actor loss, entropy-coefficient loss and the std of Q across members, stacked
+        """
+        actions_pi, log_prob = self.actor.action_log_prob(obs, subnet)
+        q_pi = self.critic.all_q_values(obs, actions_pi, detach=True)
+        q_reduced = q_pi.mean(dim=0) if self.actor_q_reduction == "mean" else q_pi.min(dim=0).values
+        actor_loss = (ent_coef * log_prob.view(-1, 1) - q_reduced).mean()
+        self.actor.optimizer.zero_grad(set_to_none=True)
+        actor_loss.backward()
+
+        ent_coef_loss = th.zeros((), device=self.device)
+        if self.ent_coef_optimizer is not None and self.log_ent_coef is not None:
+            assert isinstance(self.target_entropy, float)
+            ent_coef_loss = -(self.log_ent_coef * (log_prob.detach() + self.target_entropy)).mean()
+            self.ent_coef_optimizer.zero_grad(set_to_none=True)
+            ent_coef_loss.backward()
+            self.ent_coef_optimizer.step()
+        q_std = q_pi.detach().std(dim=0).mean() if q_pi.shape[0] > 1 else th.zeros((), device=self.device)
+        return th.stack([actor_loss.detach(), ent_coef_loss.detach(), q_std])
+
+    def _count_updates(self, draws: Draws, gradient_steps: int, actor_steps: int) -> None:
+        if draws.updated is None:
+            self.critic_update_counts += gradient_steps
+        else:
+            self.critic_update_counts.index_add_(0, draws.updated.flatten(), th.ones_like(draws.updated.flatten()))
+        if actor_steps == 0:
+            return
+        actor_done = (th.arange(gradient_steps, device=self.device) + self._n_updates + 1) % self.policy_delay == 0
+        if draws.actor is None:
+            self.actor_update_counts += actor_steps
+        else:
+            chosen = draws.actor.flatten()[actor_done]
+            self.actor_update_counts.index_add_(0, chosen, th.ones_like(chosen))
+
+    def _log_train(self, critic_losses: list[th.Tensor], actor_stats: list[th.Tensor]) -> None:
+        """Log the env step's statistics with ONE device-to-host copy."""
+        parts = [th.stack(critic_losses).mean().view(1), self._ent_coef().view(1).float()]
+        if actor_stats:
+            parts.append(th.stack(actor_stats).mean(dim=0))
+        parts += [self.critic_update_counts.float(), self.actor_update_counts.float()]
+        values = th.cat(parts).cpu().tolist()
+        self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+        self.logger.record("train/critic_loss", values[0])
+        self.logger.record("train/ent_coef", values[1])
+        offset = 2
+        if actor_stats:
+            self.logger.record("train/actor_loss", values[2])
+            if self.ent_coef_optimizer is not None:
+                self.logger.record("train/ent_coef_loss", values[3])
+            if self.critic.n_members > 1:
+                self.logger.record("train/q_std", values[4])
+            offset = 5
+        n_critic = self.critic.n_members
+        if self.n_updated_critics is not None and self.n_updated_critics < n_critic:
+            for k, count in enumerate(values[offset : offset + n_critic]):
+                self.logger.record(f"subnets/critic_updates_{k}", count)
+        if self.actor.has_subnets:
+            for k, count in enumerate(values[offset + n_critic :]):
+                self.logger.record(f"subnets/actor_updates_{k}", count)
+
+
+def check_algorithm_args(args: dict[str, Any]) -> None:
+    """Raise ``ValueError`` naming the first constructor argument of :class:`EnsembleSAC` that is out of range."""
+    lr = args["learning_rate"]
+    _check(callable(lr) or (_is_number(lr) and lr > 0), "learning_rate", lr, "use a number > 0 or a schedule")
+    for name, low in (("buffer_size", 1), ("batch_size", 1), ("policy_delay", 1), ("target_update_interval", 1)):
+        _check(_is_int(args[name]) and args[name] >= low, name, args[name], f"use an int >= {low}")
+    _check(
+        _is_int(args["learning_starts"]) and args["learning_starts"] >= 0,
+        "learning_starts",
+        args["learning_starts"],
+        "use an int >= 0",
+    )
+    gs = args["gradient_steps"]
+    _check(_is_int(gs) and (gs >= 1 or gs == -1), "gradient_steps", gs, "use an int >= 1, or -1 (one per env step collected)")
+    _check(_is_number(args["tau"]) and 0 < args["tau"] <= 1, "tau", args["tau"], "use a number with 0 < tau <= 1")
+    _check(_is_number(args["gamma"]) and 0 <= args["gamma"] <= 1, "gamma", args["gamma"], "use a number with 0 <= gamma <= 1")
+    for name in ("n_updated_critics", "n_target_critics"):
+        value = args[name]
+        _check(value is None or (_is_int(value) and value >= 1), name, value, "use an int >= 1, or None for all members")
+    reduction = args["actor_q_reduction"]
+    _check(reduction in ("mean", "min"), "actor_q_reduction", reduction, "use 'mean' or 'min'")
+    _check(isinstance(args["masked_updates"], bool), "masked_updates", args["masked_updates"], "use True or False")
+    ent = args["ent_coef"]
+    _check(_valid_ent_coef(ent), "ent_coef", ent, "use 'auto', 'auto_<initial value > 0>' or a number >= 0")
+    policy_kwargs = args["policy_kwargs"]
+    _check(policy_kwargs is None or isinstance(policy_kwargs, dict), "policy_kwargs", policy_kwargs, "use a dict or None")
+    if policy_kwargs and policy_kwargs.get("use_sde", False):
+        raise ValueError("use_sde=True is not supported: these algorithms use SAC's squashed Gaussian exploration only")
+    target = args["target_entropy"]
+    _check(target == "auto" or _is_number(target), "target_entropy", target, "use 'auto' or a number")
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool) and np.isfinite(value)
+
+
+def _valid_ent_coef(value: Any) -> bool:
+    if isinstance(value, str):
+        if value == "auto":
+            return True
+        if not value.startswith("auto_"):
+            return False
+        try:
+            return float(value[5:]) > 0
+        except ValueError:
+            return False
+    return _is_number(value) and value >= 0

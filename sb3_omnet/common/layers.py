@@ -1,0 +1,210 @@
+"""
+Ensemble building blocks whose members are evaluated in one batched matmul.
+
+An ensemble member is either a set of weights of its own (:class:`StackedLinear`: SAC's two critics,
+REDQ's ten) or a masked view of one shared weight matrix (:class:`MaskedLinear`: OMNet's subnets).
+:class:`EnsembleMLP` stacks either kind into an MLP evaluated for K members at once:
+inputs of shape ``(B, in)`` (the same input for every member) or ``(K, B, in)`` (one input per member),
+outputs of shape ``(K, B, out)``.
+"""
+
+import math
+from itertools import pairwise
+
+import torch as th
+from torch import nn
+from torch.nn import functional as F
+
+from sb3_omnet.common.masks import SubnetMasks
+
+
+def _uniform_(tensor: th.Tensor, fan_in: int) -> th.Tensor:
+    # the same initialisation as torch.nn.Linear (and so as SB3's MLPs), for weights and biases
+    bound = 1.0 / math.sqrt(fan_in) if fan_in > 0 else 0.0
+    return nn.init.uniform_(tensor, -bound, bound)
+
+
+class MemberLinear(nn.Module):
+    """A linear layer with one weight matrix per ensemble member, possibly shared."""
+
+    in_features: int
+    out_features: int
+
+    @property
+    def n_members(self) -> int:
+        raise NotImplementedError
+
+    def member_params(self, members: th.Tensor | None, detach: bool = False) -> tuple[th.Tensor, th.Tensor]:
+        """
+        :param members: member indices, shape ``(K,)``; ``None`` for all members
+        :param detach: return the parameters cut from the autograd graph
+        :return: weights of shape ``(K, in, out)`` and biases broadcastable to ``(K, 1, out)``
+        """
+        raise NotImplementedError
+
+    def forward(self, x: th.Tensor, members: th.Tensor | None = None, detach: bool = False) -> th.Tensor:
+        weight, bias = self.member_params(members, detach)
+        if x.dim() == 2:  # one input for all members: (B, in) @ (K, in, out) broadcasts to (K, B, out)
+            return th.matmul(x, weight) + bias
+        return th.baddbmm(bias, x, weight)
+
+
+class StackedLinear(MemberLinear):
+    """
+    ``n_members`` independent linear layers, their weights stacked into one ``(E, in, out)`` tensor.
+
+    :param in_features: input size
+    :param out_features: output size
+    :param n_members: number of independent members (1 gives an ordinary dense layer)
+    """
+
+    def __init__(self, in_features: int, out_features: int, n_members: int = 1) -> None:
+        super().__init__()
+        self.in_features, self.out_features = in_features, out_features
+        self.weight = nn.Parameter(_uniform_(th.empty(n_members, in_features, out_features), in_features))
+        self.bias = nn.Parameter(_uniform_(th.empty(n_members, 1, out_features), in_features))
+
+    @property
+    def n_members(self) -> int:
+        return self.weight.shape[0]
+
+    def member_params(self, members: th.Tensor | None, detach: bool = False) -> tuple[th.Tensor, th.Tensor]:
+        weight, bias = (self.weight.detach(), self.bias.detach()) if detach else (self.weight, self.bias)
+        if members is None:
+            return weight, bias
+        return weight[members], bias[members]
+
+    def extra_repr(self) -> str:
+        return f"in_features={self.in_features}, out_features={self.out_features}, n_members={self.n_members}"
+
+
+class MaskedLinear(MemberLinear):
+    """
+    One linear layer holding N subnetworks: member k uses the weight ``W * m_k`` for a frozen binary mask
+    ``m_k`` (:class:`SubnetMasks`). The bias is shared by all subnets; only weights are masked (as in the
+    authors' sparse-RL code), so a gradient through member k reaches exactly the weights inside ``m_k``.
+
+    :param in_features: input size
+    :param out_features: output size
+    :param n_subnets: number of subnetworks, or ``None`` for a fresh mask at every forward pass
+    :param sparsity: probability that a weight is outside a given subnet
+    """
+
+    def __init__(self, in_features: int, out_features: int, n_subnets: int | None, sparsity: float) -> None:
+        super().__init__()
+        self.in_features, self.out_features = in_features, out_features
+        self.subnet_masks = SubnetMasks((in_features, out_features), n_subnets, sparsity)
+        self.weight = nn.Parameter(_uniform_(th.empty(in_features, out_features), in_features))
+        self.bias = nn.Parameter(_uniform_(th.empty(1, out_features), in_features))
+
+    @property
+    def n_members(self) -> int:
+        return self.subnet_masks.n_masks
+
+    def member_params(self, members: th.Tensor | None, detach: bool = False) -> tuple[th.Tensor, th.Tensor]:
+        weight, bias = (self.weight.detach(), self.bias.detach()) if detach else (self.weight, self.bias)
+        return weight * self.subnet_masks.select(members), bias
+
+    def extra_repr(self) -> str:
+        return f"in_features={self.in_features}, out_features={self.out_features}"
+
+
+class MemberLayerNorm(nn.Module):
+    """
+    Layer normalisation over the last dimension with one affine transform per member, or one shared by all.
+
+    :param features: normalised size
+    :param n_members: number of affine transforms (1: shared by every member)
+    """
+
+    def __init__(self, features: int, n_members: int = 1) -> None:
+        super().__init__()
+        self.features = features
+        self.weight = nn.Parameter(th.ones(n_members, 1, features))
+        self.bias = nn.Parameter(th.zeros(n_members, 1, features))
+
+    def forward(self, x: th.Tensor, members: th.Tensor | None = None, detach: bool = False) -> th.Tensor:
+        weight, bias = (self.weight.detach(), self.bias.detach()) if detach else (self.weight, self.bias)
+        if weight.shape[0] == 1:
+            return F.layer_norm(x, (self.features,), weight.view(-1), bias.view(-1))
+        if members is not None:
+            weight, bias = weight[members], bias[members]
+        return th.addcmul(bias, F.layer_norm(x, (self.features,)), weight)
+
+
+class EnsembleMLP(nn.Module):
+    """
+    An MLP whose ensemble members run in one batched pass. Hidden layers are
+    Linear -> [Dropout] -> [LayerNorm] -> activation (DroQ's order); the output layer is linear.
+
+    :param in_dim: input size
+    :param out_dim: output size
+    :param net_arch: hidden layer sizes
+    :param n_members: number of independent members (ignored when ``subnets`` is given)
+    :param subnets: ``(n_subnets, sparsity)`` to make the members masked views of one shared network
+    :param layer_norm: add layer normalisation to every hidden layer
+    :param dropout: dropout probability of every hidden layer (0 disables it)
+    :param activation_fn: activation of the hidden layers
+    """
+
+    def __init__(
+        self,
+        in_dim: int,
+        out_dim: int,
+        net_arch: list[int],
+        n_members: int = 1,
+        subnets: tuple[int | None, float] | None = None,
+        layer_norm: bool = False,
+        dropout: float = 0.0,
+        activation_fn: type[nn.Module] = nn.ReLU,
+    ) -> None:
+        super().__init__()
+        sizes = [in_dim, *net_arch, out_dim]
+        if subnets is None:
+            linears: list[MemberLinear] = [StackedLinear(i, o, n_members) for i, o in pairwise(sizes)]
+        else:
+            linears = [MaskedLinear(i, o, *subnets) for i, o in pairwise(sizes)]
+        self.linears = nn.ModuleList(linears)
+        # shared networks share their LayerNorm too: one affine transform for all subnets
+        norm_sets = n_members if subnets is None else 1
+        self.norms = nn.ModuleList([MemberLayerNorm(h, norm_sets) for h in net_arch]) if layer_norm else None
+        self.dropout = float(dropout)
+        self.activation = activation_fn()
+
+    @property
+    def n_members(self) -> int:
+        first: MemberLinear = self.linears[0]  # type: ignore[assignment]
+        return first.n_members
+
+    @property
+    def masked(self) -> bool:
+        """True when the members are masked views of one shared network (OMNet)."""
+        return isinstance(self.linears[0], MaskedLinear)
+
+    def masked_weights(self) -> list[tuple[nn.Parameter, SubnetMasks]]:
+        """Each masked weight with its masks (empty for stacked members)."""
+        return [(layer.weight, layer.subnet_masks) for layer in self.linears if isinstance(layer, MaskedLinear)]
+
+    def resample_masks_(self) -> None:
+        """Redraw every mask (infinite-subnet case)."""
+        for _, masks in self.masked_weights():
+            masks.resample_()
+
+    def forward(self, x: th.Tensor, members: th.Tensor | None = None, detach: bool = False) -> th.Tensor:
+        """
+        :param x: inputs, ``(B, in)`` for all members or ``(K, B, in)`` with one slice per member
+        :param members: member indices, shape ``(K,)``; ``None`` for all members
+        :param detach: use parameters cut from the autograd graph (gradients still flow to ``x``)
+        :return: outputs of shape ``(K, B, out)``
+        """
+        last = len(self.linears) - 1
+        for depth, linear in enumerate(self.linears):
+            x = linear(x, members, detach)
+            if depth == last:
+                break
+            if self.dropout > 0.0:
+                x = F.dropout(x, self.dropout, self.training)
+            if self.norms is not None:
+                x = self.norms[depth](x, members, detach)
+            x = self.activation(x)
+        return x

@@ -1,0 +1,75 @@
+"""Frozen binary masks that carve N subnetworks out of one weight matrix (OMNet, Section 3.1)."""
+
+import torch as th
+from torch import nn
+
+
+def check_subnet_config(n_subnets: int | None, sparsity: float) -> None:
+    """
+    Raise ``ValueError`` for a number of subnets or a sparsity OMNet cannot use.
+
+    :param n_subnets: number of subnetworks (an int >= 2), or ``None`` for a fresh mask at every forward pass
+    :param sparsity: probability that a weight is masked out, in [0, 1)
+    """
+    if n_subnets is not None and (isinstance(n_subnets, bool) or not isinstance(n_subnets, int) or n_subnets < 2):
+        raise ValueError(
+            f"n_subnets={n_subnets!r} is not allowed: use an int >= 2, or None for a fresh random mask "
+            "at every forward pass (the paper's 'one is infinity' ablation)"
+        )
+    if isinstance(sparsity, bool) or not isinstance(sparsity, (int, float)) or not 0.0 <= float(sparsity) < 1.0:
+        raise ValueError(f"sparsity={sparsity!r} is not allowed: use a number with 0 <= sparsity < 1")
+
+
+class SubnetMasks(nn.Module):
+    """
+    N independent Bernoulli(1 - sparsity) masks over one weight tensor.
+
+    The masks are drawn once, from the global torch RNG (which SB3 seeds with the model's seed), and stored
+    as a boolean buffer: saved and loaded with the model's ``state_dict``, never seen by an optimizer.
+    With ``n_subnets=None`` (infinitely many subnets) the buffer holds ``pool_size`` masks that
+    :meth:`resample_` redraws before every use.
+
+    :param shape: shape of the masked weight tensor
+    :param n_subnets: number of subnetworks, or ``None`` for fresh masks at every forward pass
+    :param sparsity: probability that an entry is masked out (0 keeps every weight in every subnet)
+    :param pool_size: how many masks to hold when ``n_subnets`` is ``None``
+    """
+
+    masks: th.Tensor
+
+    def __init__(self, shape: tuple[int, ...], n_subnets: int | None, sparsity: float, pool_size: int = 5) -> None:
+        super().__init__()
+        check_subnet_config(n_subnets, sparsity)
+        self.n_subnets = n_subnets
+        self.sparsity = float(sparsity)
+        n_masks = pool_size if n_subnets is None else n_subnets
+        self.register_buffer("masks", self._draw((n_masks, *shape), self.sparsity, device=None))
+
+    @staticmethod
+    def _draw(shape: tuple[int, ...], sparsity: float, device: th.device | None) -> th.Tensor:
+        return th.rand(shape, device=device) >= sparsity
+
+    @property
+    def infinite(self) -> bool:
+        """True when every forward pass is meant to see a fresh mask."""
+        return self.n_subnets is None
+
+    @property
+    def n_masks(self) -> int:
+        """Number of masks held (``n_subnets``, or the pool size in the infinite case)."""
+        return self.masks.shape[0]
+
+    def select(self, members: th.Tensor | None) -> th.Tensor:
+        """
+        :param members: subnet indices, shape ``(K,)``; ``None`` for all of them
+        :return: the masks of those subnets, shape ``(K, *shape)``
+        """
+        return self.masks if members is None else self.masks[members]
+
+    @th.no_grad()
+    def resample_(self) -> None:
+        """Redraw every mask in place (used in the infinite-subnet case only)."""
+        self.masks.copy_(self._draw(tuple(self.masks.shape), self.sparsity, self.masks.device))
+
+    def extra_repr(self) -> str:
+        return f"n_subnets={self.n_subnets}, sparsity={self.sparsity}, shape={tuple(self.masks.shape[1:])}"

@@ -1,0 +1,402 @@
+"""Actor and critic ensembles for the high-replay-ratio SAC family (SAC-20, REDQ, DroQ, OMNet)."""
+
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import Any, Literal
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.distributions import SquashedDiagGaussianDistribution
+from stable_baselines3.common.policies import BaseModel, BasePolicy
+from stable_baselines3.common.preprocessing import get_action_dim
+from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, FlattenExtractor
+from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
+from stable_baselines3.sac.policies import LOG_STD_MAX, LOG_STD_MIN, SACPolicy
+from torch import nn
+
+from sb3_omnet.common.layers import EnsembleMLP
+
+EvalSubnets = Literal["mean", "per_episode", "current"]
+EVAL_SUBNETS = ("mean", "per_episode", "current")
+SubnetSpec = tuple[int | None, float]  # (n_subnets, sparsity)
+
+
+class EnsembleCritic(BaseModel):
+    """
+    Q-function ensemble evaluated in one batched pass: ``n_critics`` independent networks (stacked weights),
+    or the subnets of ONE masked network when ``subnets`` is given (OMNet).
+
+    :param observation_space: observation space
+    :param action_space: action space
+    :param net_arch: hidden layer sizes
+    :param features_extractor: network that extracts features from observations
+    :param features_dim: size of the extracted features
+    :param activation_fn: activation of the hidden layers
+    :param normalize_images: whether to divide image observations by 255
+    :param n_critics: number of independent critics (ignored when ``subnets`` is given)
+    :param subnets: ``(n_subnets, sparsity)``: the members are masked views of one network
+    :param layer_norm: layer normalisation in every hidden layer
+    :param dropout: dropout probability in every hidden layer (DroQ)
+    :param share_features_extractor: accepted for SB3 compatibility, must be False
+    """
+
+    features_extractor: BaseFeaturesExtractor
+
+    def __init__(
+        self,
+        observation_space: spaces.Space,
+        action_space: spaces.Box,
+        net_arch: list[int],
+        features_extractor: BaseFeaturesExtractor,
+        features_dim: int,
+        activation_fn: type[nn.Module] = nn.ReLU,
+        normalize_images: bool = True,
+        n_critics: int = 2,
+        subnets: SubnetSpec | None = None,
+        layer_norm: bool = False,
+        dropout: float = 0.0,
+        share_features_extractor: bool = False,
+    ) -> None:
+        super().__init__(
+            observation_space, action_space, features_extractor=features_extractor, normalize_images=normalize_images
+        )
+        self.share_features_extractor = share_features_extractor
+        self.q_net = EnsembleMLP(
+            features_dim + get_action_dim(action_space),
+            1,
+            net_arch,
+            n_members=n_critics,
+            subnets=subnets,
+            layer_norm=layer_norm,
+            dropout=dropout,
+            activation_fn=activation_fn,
+        )
+
+    @property
+    def n_members(self) -> int:
+        """Ensemble size: number of critics, or of subnets of the one critic network."""
+        return self.q_net.n_members
+
+    def all_q_values(
+        self, obs: PyTorchObs, actions: th.Tensor, members: th.Tensor | None = None, detach: bool = False
+    ) -> th.Tensor:
+        """
+        Q-values of several members in one batched pass.
+
+        :param obs: observations, batch first
+        :param actions: actions, shape ``(B, action_dim)``
+        :param members: member (subnet) indices, shape ``(K,)``; ``None`` for all members
+        :param detach: evaluate with parameters cut from the graph (gradient flows to ``actions`` only)
+        :return: Q-values of shape ``(K, B, 1)``
+        """
+        with th.set_grad_enabled(not self.share_features_extractor and th.is_grad_enabled()):
+            features = self.extract_features(obs, self.features_extractor)
+        return self.q_net(th.cat([features, actions], dim=1), members, detach)
+
+    def forward(self, obs: PyTorchObs, actions: th.Tensor) -> tuple[th.Tensor, ...]:
+        """SB3's critic interface: one ``(B, 1)`` tensor per member."""
+        return tuple(self.all_q_values(obs, actions).unbind(0))
+
+
+class EnsembleActor(BasePolicy):
+    """
+    SAC's squashed-Gaussian actor on an :class:`EnsembleMLP` trunk with a single member, or with
+    N masked subnets of one network (OMNet's actor) when ``subnets`` is given.
+
+    For a subnet actor, :attr:`subnet` holds the subnet each env's rollout uses (shape ``(n_envs,)``), and
+    ``eval_subnets`` says what :meth:`predict` uses outside rollouts:
+    ``"mean"`` the mean of all subnets' deterministic actions (a stochastic predict draws one subnet per
+    episode), ``"per_episode"`` one random subnet per episode, as in training, ``"current"`` :attr:`subnet`.
+
+    :param observation_space: observation space
+    :param action_space: action space
+    :param net_arch: hidden layer sizes
+    :param features_extractor: network that extracts features from observations
+    :param features_dim: size of the extracted features
+    :param activation_fn: activation of the hidden layers
+    :param normalize_images: whether to divide image observations by 255
+    :param subnets: ``(n_subnets, sparsity)`` for a subnet actor, ``None`` for a dense one
+    :param layer_norm: layer normalisation in every hidden layer
+    :param eval_subnets: which subnet(s) :meth:`predict` uses outside rollouts
+    """
+
+    action_space: spaces.Box
+
+    def __init__(
+        self,
+        observation_space: spaces.Space,
+        action_space: spaces.Box,
+        net_arch: list[int],
+        features_extractor: nn.Module,
+        features_dim: int,
+        activation_fn: type[nn.Module] = nn.ReLU,
+        normalize_images: bool = True,
+        subnets: SubnetSpec | None = None,
+        layer_norm: bool = False,
+        eval_subnets: EvalSubnets = "mean",
+    ) -> None:
+        super().__init__(
+            observation_space,
+            action_space,
+            features_extractor=features_extractor,
+            normalize_images=normalize_images,
+            squash_output=True,
+        )
+        self.action_dim = get_action_dim(action_space)
+        # one output layer for mean and log-std: the same as SB3's two heads, masked element-wise alike
+        self.mlp = EnsembleMLP(
+            features_dim, 2 * self.action_dim, net_arch, subnets=subnets, layer_norm=layer_norm, activation_fn=activation_fn
+        )
+        self.action_dist = SquashedDiagGaussianDistribution(self.action_dim)
+        self.eval_subnets = eval_subnets
+        self.subnet: th.Tensor | None = None
+        self._eval_subnet: th.Tensor | None = None
+        self._in_rollout = False
+
+    @property
+    def n_subnets(self) -> int:
+        """Number of actor subnets (1 for a dense actor; the mask pool size in the infinite case)."""
+        return self.mlp.n_members
+
+    @property
+    def has_subnets(self) -> bool:
+        return self.mlp.masked
+
+    def draw_subnets(self, n: int) -> th.Tensor:
+        """:return: ``n`` subnet indices drawn uniformly (from the global torch RNG)."""
+        return th.randint(self.n_subnets, (n,), device=self.device)
+
+    @contextmanager
+    def rollout(self) -> Iterator[None]:
+        """Within this context the actor acts with :attr:`subnet`, one subnet per env (training rollouts)."""
+        self._in_rollout = True
+        try:
+            yield
+        finally:
+            self._in_rollout = False
+
+    def begin_episodes(self, n_envs: int, episode_start: np.ndarray | None) -> None:
+        """Draw a fresh evaluation subnet for each env whose episode starts (``"per_episode"`` predicts)."""
+        if not self.has_subnets:
+            return
+        if self._eval_subnet is None or len(self._eval_subnet) != n_envs or episode_start is None:
+            self._eval_subnet = self.draw_subnets(n_envs)
+            return
+        starts = np.flatnonzero(episode_start)
+        if len(starts) > 0:
+            self._eval_subnet[th.as_tensor(starts, device=self.device)] = self.draw_subnets(len(starts))
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        raise NotImplementedError("EnsembleActor is built by EnsembleSACPolicy, not pickled on its own")
+
+    def dist_params(self, obs: PyTorchObs, members: th.Tensor | None) -> tuple[th.Tensor, th.Tensor]:
+        """
+        :param obs: observations, batch first
+        :param members: one subnet index (shape ``(1,)``) for the whole batch, one per sample
+            (shape ``(B,)``), or ``None`` for every subnet
+        :return: mean and clamped log-std, shape ``(K, B, action_dim)``
+        """
+        features = self.extract_features(obs, self.features_extractor)
+        if members is not None and len(members) > 1:  # one subnet per sample: a batch of 1 per member
+            out = self.mlp(features.unsqueeze(1), members).transpose(0, 1)
+        else:
+            out = self.mlp(features, members)
+        mean, log_std = out.split(self.action_dim, dim=-1)
+        return mean, th.clamp(log_std, LOG_STD_MIN, LOG_STD_MAX)
+
+    def action_log_prob(self, obs: PyTorchObs, subnet: th.Tensor | None = None) -> tuple[th.Tensor, th.Tensor]:
+        """
+        Sample actions with the reparameterisation trick, from one subnet (or the dense actor).
+
+        :param obs: observations, batch first
+        :param subnet: subnet index, shape ``(1,)``; ``None`` for a dense actor
+        :return: actions ``(B, action_dim)`` and their log-probabilities ``(B,)``
+        """
+        mean, log_std = self.dist_params(obs, subnet)
+        return self.action_dist.log_prob_from_params(mean[0], log_std[0])
+
+    def _members_for_predict(self, batch: int) -> th.Tensor | None:
+        if not self.has_subnets:
+            return None
+        if self.mlp.masked_weights()[0][1].infinite:  # a fresh mask for every forward pass
+            self.mlp.resample_masks_()
+            return th.arange(batch, device=self.device) % self.n_subnets
+        if self._in_rollout or self.eval_subnets == "current":
+            if self.subnet is None:
+                raise RuntimeError("actor.subnet is not set: assign one subnet index per env, or use eval_subnets='mean'")
+            return self.subnet.expand(batch) if len(self.subnet) == 1 else self.subnet
+        if self._eval_subnet is None or len(self._eval_subnet) != batch:
+            self.begin_episodes(batch, None)
+        assert self._eval_subnet is not None
+        return self._eval_subnet
+
+    def forward(self, obs: PyTorchObs, deterministic: bool = False) -> th.Tensor:
+        batch = len(obs) if isinstance(obs, th.Tensor) else len(next(iter(obs.values())))
+        if self.has_subnets and deterministic and not self._in_rollout and self.eval_subnets == "mean":
+            mean, _ = self.dist_params(obs, None)
+            return th.tanh(mean).mean(dim=0)
+        mean, log_std = self.dist_params(obs, self._members_for_predict(batch))
+        if mean.shape[0] != 1:
+            mean, log_std = mean.transpose(0, 1), log_std.transpose(0, 1)
+        return self.action_dist.actions_from_params(mean[0], log_std[0], deterministic=deterministic)
+
+    def _predict(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:
+        return self(observation, deterministic)
+
+
+class EnsembleSACPolicy(SACPolicy):
+    """
+    SAC policy whose actor and critic are ensembles evaluated in batched passes.
+
+    :param observation_space: observation space (a ``Box``)
+    :param action_space: action space (a ``Box``)
+    :param lr_schedule: learning-rate schedule
+    :param net_arch: hidden layer sizes, a list for both or ``dict(pi=[...], qf=[...])``
+    :param activation_fn: activation of the hidden layers
+    :param n_critics: number of independent critics (ignored when ``critic_subnets`` is given)
+    :param critic_subnets: ``(n_subnets, sparsity)``: one critic network holding that many subnets
+    :param actor_subnets: ``(n_subnets, sparsity)`` for a subnet actor, ``None`` for a dense actor
+    :param layer_norm: layer normalisation in the hidden layers of actor and critic
+    :param dropout: dropout probability in the critic's hidden layers (DroQ)
+    :param eval_subnets: what a subnet actor's ``predict`` uses outside training rollouts (see :class:`EnsembleActor`)
+    :param features_extractor_class: features extractor (flattening by default)
+    :param features_extractor_kwargs: its keyword arguments
+    :param normalize_images: whether to divide image observations by 255
+    :param optimizer_class: optimizer of actor and critic
+    :param optimizer_kwargs: its keyword arguments (default: the fused implementation of Adam)
+    :param kwargs: SB3 ``SACPolicy`` arguments this policy rejects unless left at their defaults
+    """
+
+    actor: EnsembleActor  # type: ignore[assignment]
+    critic: EnsembleCritic  # type: ignore[assignment]
+    critic_target: EnsembleCritic  # type: ignore[assignment]
+
+    def __init__(
+        self,
+        observation_space: spaces.Space,
+        action_space: spaces.Box,
+        lr_schedule: Schedule,
+        net_arch: list[int] | dict[str, list[int]] | None = None,
+        activation_fn: type[nn.Module] = nn.ReLU,
+        n_critics: int = 2,
+        critic_subnets: SubnetSpec | None = None,
+        actor_subnets: SubnetSpec | None = None,
+        layer_norm: bool = False,
+        dropout: float = 0.0,
+        eval_subnets: EvalSubnets = "mean",
+        features_extractor_class: type[BaseFeaturesExtractor] = FlattenExtractor,
+        features_extractor_kwargs: dict[str, Any] | None = None,
+        normalize_images: bool = True,
+        optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
+        optimizer_kwargs: dict[str, Any] | None = None,
+        **kwargs: Any,
+    ) -> None:
+        check_policy_args(observation_space, action_space, net_arch, n_critics, layer_norm, dropout, eval_subnets, kwargs)
+        if optimizer_kwargs is None and optimizer_class in (th.optim.Adam, th.optim.AdamW):
+            optimizer_kwargs = {"fused": True}
+        # read by make_actor / make_critic, which SACPolicy.__init__ calls
+        self._ensemble_kwargs: dict[str, Any] = dict(
+            n_critics=n_critics,
+            critic_subnets=critic_subnets,
+            actor_subnets=actor_subnets,
+            layer_norm=layer_norm,
+            dropout=dropout,
+        )
+        self._eval_subnets: EvalSubnets = eval_subnets
+        super().__init__(
+            observation_space,
+            action_space,
+            lr_schedule,
+            net_arch=net_arch,
+            activation_fn=activation_fn,
+            features_extractor_class=features_extractor_class,
+            features_extractor_kwargs=features_extractor_kwargs,
+            normalize_images=normalize_images,
+            optimizer_class=optimizer_class,
+            optimizer_kwargs=optimizer_kwargs,
+            n_critics=n_critics,
+        )
+
+    def make_actor(self, features_extractor: BaseFeaturesExtractor | None = None) -> EnsembleActor:  # type: ignore[override]
+        kwargs = self._update_features_extractor(self.net_args, features_extractor)
+        return EnsembleActor(
+            **kwargs,
+            subnets=self._ensemble_kwargs["actor_subnets"],
+            layer_norm=self._ensemble_kwargs["layer_norm"],
+            eval_subnets=self._eval_subnets,
+        ).to(self.device)
+
+    def make_critic(self, features_extractor: BaseFeaturesExtractor | None = None) -> EnsembleCritic:  # type: ignore[override]
+        kwargs = self._update_features_extractor(self.critic_kwargs, features_extractor)
+        kwargs.update(
+            subnets=self._ensemble_kwargs["critic_subnets"],
+            layer_norm=self._ensemble_kwargs["layer_norm"],
+            dropout=self._ensemble_kwargs["dropout"],
+        )
+        return EnsembleCritic(**kwargs).to(self.device)
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        data = super()._get_constructor_parameters()
+        for key in ("use_sde", "log_std_init", "use_expln", "clip_mean"):
+            data.pop(key, None)
+        data.update(self._ensemble_kwargs, eval_subnets=self._eval_subnets)
+        return data
+
+    def predict(
+        self,
+        observation: np.ndarray | dict[str, np.ndarray],
+        state: tuple[np.ndarray, ...] | None = None,
+        episode_start: np.ndarray | None = None,
+        deterministic: bool = False,
+    ) -> tuple[np.ndarray, tuple[np.ndarray, ...] | None]:
+        # episode starts decide when a "per_episode" evaluation draws a new subnet for an env
+        if self.actor.has_subnets and isinstance(observation, np.ndarray) and not self.actor._in_rollout:
+            batched = observation.ndim > len(self.observation_space.shape or ())
+            self.actor.begin_episodes(len(observation) if batched else 1, episode_start)
+        return super().predict(observation, state, episode_start, deterministic)
+
+
+def check_policy_args(
+    observation_space: spaces.Space,
+    action_space: spaces.Space,
+    net_arch: Any,
+    n_critics: Any,
+    layer_norm: Any,
+    dropout: Any,
+    eval_subnets: Any,
+    unsupported: dict[str, Any],
+) -> None:
+    """Raise ``ValueError`` naming the first argument an :class:`EnsembleSACPolicy` cannot use."""
+    if not isinstance(action_space, spaces.Box):
+        raise ValueError(f"action_space={action_space} is not supported: this policy needs a continuous Box action space")
+    if not isinstance(observation_space, spaces.Box):
+        raise ValueError(
+            f"observation_space={observation_space} is not supported: this policy needs a Box observation space "
+            "(flatten Dict observations with gymnasium.wrappers.FlattenObservation)"
+        )
+    if not np.all(np.isfinite(action_space.low)) or not np.all(np.isfinite(action_space.high)):
+        raise ValueError(f"action_space={action_space} is not supported: a squashed Gaussian actor needs finite bounds")
+    arches = list(net_arch.values()) if isinstance(net_arch, dict) else [net_arch]
+    for arch in arches:
+        if arch is not None and (
+            not isinstance(arch, (list, tuple))
+            or not all(isinstance(h, int) and not isinstance(h, bool) and h > 0 for h in arch)
+        ):
+            raise ValueError(f"net_arch={net_arch!r} is not allowed: use a list of positive ints, or dict(pi=[...], qf=[...])")
+    if isinstance(net_arch, dict) and set(net_arch) != {"pi", "qf"}:
+        raise ValueError(f"net_arch={net_arch!r} is not allowed: a dict needs exactly the keys 'pi' and 'qf'")
+    if isinstance(n_critics, bool) or not isinstance(n_critics, int) or n_critics < 1:
+        raise ValueError(f"n_critics={n_critics!r} is not allowed: use an int >= 1")
+    if not isinstance(layer_norm, bool):
+        raise ValueError(f"layer_norm={layer_norm!r} is not allowed: use True or False")
+    if isinstance(dropout, bool) or not isinstance(dropout, (int, float)) or not 0.0 <= dropout < 1.0:
+        raise ValueError(f"dropout={dropout!r} is not allowed: use a number with 0 <= dropout < 1")
+    if eval_subnets not in EVAL_SUBNETS:
+        raise ValueError(f"eval_subnets={eval_subnets!r} is not allowed: use one of {EVAL_SUBNETS}")
+    defaults = {"use_sde": False, "share_features_extractor": False}
+    for key, value in unsupported.items():
+        if key not in defaults:
+            raise ValueError(f"unknown policy argument {key}={value!r}")
+        if value != defaults[key]:
+            raise ValueError(f"{key}={value!r} is not supported by this policy (only {key}={defaults[key]!r})")

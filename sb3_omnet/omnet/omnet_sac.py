@@ -1,0 +1,118 @@
+"""
+OMNetSAC: SAC whose critic and actor are each ONE network holding N masked subnetworks (the OMNet paper).
+
+OMNet is an ensemble method whose members share one network. On the shared high-replay-ratio core
+(:class:`sb3_omnet.common.ensemble_sac.EnsembleSAC`, where the update step reads top to bottom) it is
+the ensemble configuration below, with ``N = n_subnets`` members that are masked views of one critic:
+
+- critic step (every gradient step): train ONE random subnet i on
+  ``y = r + gamma (1 - done) (min(Q'_{i1'}, Q'_{i2'})(s', a') - alpha log pi_{i''}(a'|s'))``,
+  ``a' ~ pi_{i''}(.|s')``, with ``i1' != i2'`` random target subnets and ``i''`` a random actor subnet;
+- actor step (every ``policy_delay`` gradient steps): a random actor subnet i maximises the mean Q of
+  ALL N critic subnets, then the entropy coefficient is updated as in SAC;
+- rollouts: each episode of each env is driven by one actor subnet drawn at its start
+  (:class:`sb3_omnet.common.callbacks.SubnetEpisodeCallback`).
+"""
+
+from typing import Any, ClassVar
+
+import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback, ConvertCallback
+from stable_baselines3.common.noise import ActionNoise
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
+
+from sb3_omnet.common.callbacks import SubnetEpisodeCallback
+from sb3_omnet.common.ensemble_sac import EnsembleSAC
+from sb3_omnet.omnet.policies import OMNetSACPolicy
+
+
+class OMNetSAC(EnsembleSAC):
+    """
+    OMNet on SAC, with the paper's settings by default: 5 subnets of sparsity 0.5 (policy kwargs), ONE critic
+    network, layer normalisation, replay ratio 20, policy delay 20, batch 256, lr 3e-4, tau 0.005,
+    gamma 0.99, learned entropy coefficient and 5000 warm-up steps.
+
+    :param policy: ``"OMNetSACPolicy"`` (alias ``"MlpPolicy"``) or a policy class
+    :param env: the environment or its registered id
+    :param n_target_subnets: the TD target is the min over this many distinct random subnets (the paper: 2)
+    :param masked_updates: True (default): each optimizer step changes only the trained subnet's weights and
+        their Adam moments; False: plain Adam, whose moments also move weights outside the subnet
+    :param kwargs: every other argument of :class:`~sb3_omnet.common.ensemble_sac.EnsembleSAC`
+        (``learning_rate``, ``gradient_steps``, ``policy_delay``, ``learning_starts``, ``seed``, ...)
+    """
+
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": OMNetSACPolicy, "OMNetSACPolicy": OMNetSACPolicy}
+    policy: OMNetSACPolicy
+
+    def __init__(
+        self,
+        policy: str | type[OMNetSACPolicy],
+        env: GymEnv | str,
+        n_target_subnets: int = 2,
+        masked_updates: bool = True,
+        **kwargs: Any,
+    ) -> None:
+        for fixed in ("n_updated_critics", "n_target_critics", "actor_q_reduction"):
+            if fixed in kwargs:
+                raise ValueError(f"{fixed} is fixed by OMNet; use n_target_subnets to change the TD target")
+        if isinstance(n_target_subnets, bool) or not isinstance(n_target_subnets, int) or n_target_subnets < 1:
+            raise ValueError(f"n_target_subnets={n_target_subnets!r} is not allowed: use an int >= 1 (the paper: 2)")
+        super().__init__(
+            policy,
+            env,
+            n_updated_critics=1,
+            n_target_critics=n_target_subnets,
+            actor_q_reduction="mean",
+            masked_updates=masked_updates,
+            **kwargs,
+        )
+
+    def _setup_model(self) -> None:
+        try:
+            super()._setup_model()
+        except ValueError as error:
+            if "n_target_critics" in str(error):
+                n_subnets = self.policy_kwargs.get("n_subnets", 5)
+                raise ValueError(
+                    f"n_target_subnets={self.n_target_critics} is not allowed with n_subnets={n_subnets}: "
+                    "the TD target needs that many distinct subnets (use n_target_subnets <= n_subnets)"
+                ) from None
+            raise
+        self.rollout_episode_counts = np.zeros(self.actor.n_subnets, dtype=np.int64)
+        self._draw_rollout_subnets()
+
+    @property
+    def _finite_actor_subnets(self) -> bool:
+        return self.actor.has_subnets and not self.actor.mlp.masked_weights()[0][1].infinite
+
+    def _draw_rollout_subnets(self) -> None:
+        """One fresh actor subnet per env (at construction and whenever ``learn`` resets the envs)."""
+        self.actor.subnet = self.actor.draw_subnets(self.n_envs) if self._finite_actor_subnets else None
+
+    def _setup_learn(
+        self,
+        total_timesteps: int,
+        callback: MaybeCallback = None,
+        reset_num_timesteps: bool = True,
+        tb_log_name: str = "run",
+        progress_bar: bool = False,
+    ) -> tuple[int, BaseCallback]:
+        envs_reset = reset_num_timesteps or self._last_obs is None
+        result = super()._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
+        if envs_reset:
+            self._draw_rollout_subnets()
+        return result
+
+    def _init_callback(self, callback: MaybeCallback, progress_bar: bool = False) -> BaseCallback:
+        callbacks = callback if isinstance(callback, list) else [] if callback is None else [callback]
+        callbacks = [c if isinstance(c, BaseCallback) else ConvertCallback(c) for c in callbacks]
+        if self._finite_actor_subnets and not any(isinstance(c, SubnetEpisodeCallback) for c in callbacks):
+            callbacks.insert(0, SubnetEpisodeCallback())
+        return super()._init_callback(callbacks, progress_bar)
+
+    def _sample_action(
+        self, learning_starts: int, action_noise: ActionNoise | None = None, n_envs: int = 1
+    ) -> tuple[np.ndarray, np.ndarray]:
+        with self.actor.rollout():  # each env acts with its episode's subnet
+            return super()._sample_action(learning_starts, action_noise, n_envs)

@@ -286,6 +286,8 @@ def test_save_load_round_trip(tmp_path):
     loaded = OMNetSAC.load(tmp_path / "omnet", env=gym.make("Pendulum-v1"))
     for key, value in model.policy.state_dict().items():
         assert th.equal(loaded.policy.state_dict()[key], value), key
+    for _, masks in loaded.critic.q_net.masked_weights() + loaded.actor.mlp.masked_weights():
+        assert th.equal(masks.float_masks, masks.masks.float())  # the compute copy follows the loaded masks
     obs = np.random.default_rng(1).uniform(-1, 1, (8, 3)).astype(np.float32)
     np.testing.assert_array_equal(model.predict(obs, deterministic=True)[0], loaded.predict(obs, deterministic=True)[0])
     assert th.equal(loaded.critic_update_counts, model.critic_update_counts)

@@ -38,12 +38,15 @@ class MemberLinear(nn.Module):
         """
         :param members: member indices, shape ``(K,)``; ``None`` for all members
         :param detach: return the parameters cut from the autograd graph
-        :return: weights of shape ``(K, in, out)`` and biases broadcastable to ``(K, 1, out)``
+        :return: weights of shape ``(K, in, out)`` and biases broadcastable to ``(K, 1, out)``; for a single
+            member, a plain ``(in, out)`` matrix and a ``(1, out)`` bias (no batch dimension to reduce in backward)
         """
         raise NotImplementedError
 
     def forward(self, x: th.Tensor, members: th.Tensor | None = None, detach: bool = False) -> th.Tensor:
         weight, bias = self.member_params(members, detach)
+        if weight.dim() == 2:  # one member: a plain matrix product is the fastest kernel
+            return th.addmm(bias, x if x.dim() == 2 else x[0], weight).unsqueeze(0)
         if x.dim() == 2:  # one input for all members: (B, in) @ (K, in, out) broadcasts to (K, B, out)
             return th.matmul(x, weight) + bias
         return th.baddbmm(bias, x, weight)
@@ -70,8 +73,12 @@ class StackedLinear(MemberLinear):
 
     def member_params(self, members: th.Tensor | None, detach: bool = False) -> tuple[th.Tensor, th.Tensor]:
         weight, bias = (self.weight.detach(), self.bias.detach()) if detach else (self.weight, self.bias)
+        if self.n_members == 1 and (members is None or len(members) == 1):
+            return weight.view(self.in_features, self.out_features), bias.view(1, self.out_features)
         if members is None:
             return weight, bias
+        if len(members) == 1:
+            return weight.index_select(0, members).squeeze(0), bias.index_select(0, members).squeeze(0)
         return weight[members], bias[members]
 
     def extra_repr(self) -> str:
@@ -103,7 +110,8 @@ class MaskedLinear(MemberLinear):
 
     def member_params(self, members: th.Tensor | None, detach: bool = False) -> tuple[th.Tensor, th.Tensor]:
         weight, bias = (self.weight.detach(), self.bias.detach()) if detach else (self.weight, self.bias)
-        return weight * self.subnet_masks.select(members), bias
+        masks = self.subnet_masks.select(members)
+        return weight * (masks.squeeze(0) if masks.shape[0] == 1 else masks), bias
 
     def extra_repr(self) -> str:
         return f"in_features={self.in_features}, out_features={self.out_features}"

@@ -26,6 +26,8 @@ class SubnetMasks(nn.Module):
 
     The masks are drawn once, from the global torch RNG (which SB3 seeds with the model's seed), and stored
     as a boolean buffer: saved and loaded with the model's ``state_dict``, never seen by an optimizer.
+    A float copy (not saved, refreshed on every load) is what the forward pass multiplies with: on CPU,
+    float arithmetic is many times faster than selecting with a boolean tensor.
     With ``n_subnets=None`` (infinitely many subnets) the buffer holds ``pool_size`` masks that
     :meth:`resample_` redraws before every use.
 
@@ -36,6 +38,7 @@ class SubnetMasks(nn.Module):
     """
 
     masks: th.Tensor
+    float_masks: th.Tensor
 
     def __init__(self, shape: tuple[int, ...], n_subnets: int | None, sparsity: float, pool_size: int = 5) -> None:
         super().__init__()
@@ -44,6 +47,8 @@ class SubnetMasks(nn.Module):
         self.sparsity = float(sparsity)
         n_masks = pool_size if n_subnets is None else n_subnets
         self.register_buffer("masks", self._draw((n_masks, *shape), self.sparsity, device=None))
+        self.register_buffer("float_masks", self.masks.float(), persistent=False)
+        self.register_load_state_dict_post_hook(lambda module, _: module.refresh_float_masks_())
 
     @staticmethod
     def _draw(shape: tuple[int, ...], sparsity: float, device: th.device | None) -> th.Tensor:
@@ -62,14 +67,20 @@ class SubnetMasks(nn.Module):
     def select(self, members: th.Tensor | None) -> th.Tensor:
         """
         :param members: subnet indices, shape ``(K,)``; ``None`` for all of them
-        :return: the masks of those subnets, shape ``(K, *shape)``
+        :return: the masks of those subnets as 0/1 floats, shape ``(K, *shape)``
         """
-        return self.masks if members is None else self.masks[members]
+        return self.float_masks if members is None else self.float_masks[members]
+
+    @th.no_grad()
+    def refresh_float_masks_(self) -> None:
+        """Recompute the float copy from the boolean masks (after loading or redrawing them)."""
+        self.float_masks.copy_(self.masks)
 
     @th.no_grad()
     def resample_(self) -> None:
         """Redraw every mask in place (used in the infinite-subnet case only)."""
         self.masks.copy_(self._draw(tuple(self.masks.shape), self.sparsity, self.masks.device))
+        self.refresh_float_masks_()
 
     def extra_repr(self) -> str:
         return f"n_subnets={self.n_subnets}, sparsity={self.sparsity}, shape={tuple(self.masks.shape[1:])}"

@@ -2,13 +2,47 @@
 
 from importlib.metadata import PackageNotFoundError, version
 
+from stable_baselines3 import SAC
+
 from sb3_omnet.common.callbacks import SubnetEpisodeCallback
 from sb3_omnet.common.ensemble_sac import EnsembleSAC
+from sb3_omnet.droq import DroQ, SinDroQ
 from sb3_omnet.omnet import OMNetSAC, OMNetSACPolicy
+from sb3_omnet.redq import REDQ
+from sb3_omnet.sac20 import SAC20, SinSAC
+from sb3_omnet.srsac import SRSAC, SRSinSAC
 
 try:
     __version__ = version("sb3-omnet")
 except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0.0.0"
 
-__all__ = ["EnsembleSAC", "OMNetSAC", "OMNetSACPolicy", "SubnetEpisodeCallback", "__version__"]
+#: every algorithm of the paper's comparison; ``SAC`` is Stable-Baselines3's own (replay ratio 1)
+ALGORITHMS = {
+    "omnet": OMNetSAC,
+    "sac": SAC,
+    "sac20": SAC20,
+    "redq": REDQ,
+    "droq": DroQ,
+    "srsac": SRSAC,
+    "sinsac": SinSAC,
+    "sindroq": SinDroQ,
+    "srsinsac": SRSinSAC,
+}
+
+__all__ = [
+    "ALGORITHMS",
+    "REDQ",
+    "SAC",
+    "SAC20",
+    "SRSAC",
+    "DroQ",
+    "EnsembleSAC",
+    "OMNetSAC",
+    "OMNetSACPolicy",
+    "SRSinSAC",
+    "SinDroQ",
+    "SinSAC",
+    "SubnetEpisodeCallback",
+    "__version__",
+]

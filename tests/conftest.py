@@ -57,3 +57,16 @@ def fill_buffer(model, n: int = 300) -> None:
     """Collect ``n`` random transitions without training."""
     model.learning_starts = n + 1
     model.learn(n)
+
+
+class Recorder:
+    """Wraps a method and records the member arguments of every call."""
+
+    def __init__(self, obj, name):
+        self.calls = []
+        self.original = getattr(obj, name)
+        setattr(obj, name, self)
+
+    def __call__(self, *args, **kwargs):
+        self.calls.append((args, kwargs))
+        return self.original(*args, **kwargs)

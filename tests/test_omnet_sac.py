@@ -9,7 +9,7 @@ from stable_baselines3.common.env_util import make_vec_env
 
 from sb3_omnet import OMNetSAC, OMNetSACPolicy
 from sb3_omnet.common.ensemble_sac import Draws
-from tests.conftest import fill_buffer, reference_q
+from tests.conftest import Recorder, fill_buffer, reference_q
 
 SMALL = dict(net_arch=[32, 32])
 
@@ -98,19 +98,6 @@ def test_masked_updates_keep_optimizer_moments_outside_the_subnet():
         state = model.critic.optimizer.state[layer.weight]
         outside = ~layer.subnet_masks.masks[1]
         assert state["exp_avg"][outside].abs().max() == 0 and state["exp_avg_sq"][outside].abs().max() == 0
-
-
-class Recorder:
-    """Wraps a method and records the member arguments of every call."""
-
-    def __init__(self, obj, name):
-        self.calls = []
-        self.original = getattr(obj, name)
-        setattr(obj, name, self)
-
-    def __call__(self, *args, **kwargs):
-        self.calls.append((args, kwargs))
-        return self.original(*args, **kwargs)
 
 
 def test_target_uses_two_distinct_random_subnets_and_one_actor_subnet():

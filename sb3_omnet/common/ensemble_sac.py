@@ -105,6 +105,8 @@ class EnsembleSAC(SAC):
     """
 
     policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": EnsembleSACPolicy}
+    #: the number of critic members an algorithm is defined with (1 for the single-critic variants)
+    required_n_critics: ClassVar[int | None] = None
     policy: EnsembleSACPolicy
     actor: EnsembleActor  # type: ignore[assignment]
     critic: EnsembleCritic  # type: ignore[assignment]
@@ -189,6 +191,11 @@ class EnsembleSAC(SAC):
                 raise ValueError(f"{name}={space} is not supported by {type(self).__name__}: it needs a gymnasium Box space")
         super()._setup_model()
         n_members = self.critic.n_members
+        if self.required_n_critics is not None and n_members != self.required_n_critics:
+            raise ValueError(
+                f"n_critics={n_members} is not allowed: "
+                f"{type(self).__name__} is defined with {self.required_n_critics} critic(s)"
+            )
         for name in ("n_updated_critics", "n_target_critics"):
             value = getattr(self, name)
             _check(value is None or value <= n_members, name, value, f"the critic ensemble has {n_members} member(s)")
@@ -311,6 +318,21 @@ class EnsembleSAC(SAC):
         self._count_updates(draws, gradient_steps, len(actor_stats))
         self._n_updates += gradient_steps
         self._log_train(critic_losses, actor_stats)
+
+    def reset_networks(self) -> None:
+        """
+        Re-initialise actor, critic, target critic and entropy coefficient, with fresh optimizer states;
+        the replay buffer, the masks and the step counters are kept (SR-SAC's reset).
+        """
+        self.policy.reset_parameters()
+        optimizers = [self.actor.optimizer, self.critic.optimizer]
+        if self.ent_coef_optimizer is not None and self.log_ent_coef is not None:
+            initial = float(str(self.ent_coef).split("_")[1]) if "_" in str(self.ent_coef) else 1.0
+            with th.no_grad():
+                self.log_ent_coef.fill_(float(np.log(initial)))
+            optimizers.append(self.ent_coef_optimizer)
+        for optimizer in optimizers:
+            optimizer.state.clear()
 
     def _ent_coef(self) -> th.Tensor:
         if self.log_ent_coef is not None:

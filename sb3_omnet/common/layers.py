@@ -30,9 +30,18 @@ class MemberLinear(nn.Module):
     in_features: int
     out_features: int
 
+    weight: nn.Parameter
+    bias: nn.Parameter
+
     @property
     def n_members(self) -> int:
         raise NotImplementedError
+
+    @th.no_grad()
+    def reset_parameters(self) -> None:
+        """Draw fresh weights and biases (masks, if any, are kept)."""
+        _uniform_(self.weight, self.in_features)
+        _uniform_(self.bias, self.in_features)
 
     def member_params(self, members: th.Tensor | None, detach: bool = False) -> tuple[th.Tensor, th.Tensor]:
         """
@@ -64,8 +73,9 @@ class StackedLinear(MemberLinear):
     def __init__(self, in_features: int, out_features: int, n_members: int = 1) -> None:
         super().__init__()
         self.in_features, self.out_features = in_features, out_features
-        self.weight = nn.Parameter(_uniform_(th.empty(n_members, in_features, out_features), in_features))
-        self.bias = nn.Parameter(_uniform_(th.empty(n_members, 1, out_features), in_features))
+        self.weight = nn.Parameter(th.empty(n_members, in_features, out_features))
+        self.bias = nn.Parameter(th.empty(n_members, 1, out_features))
+        self.reset_parameters()
 
     @property
     def n_members(self) -> int:
@@ -101,8 +111,9 @@ class MaskedLinear(MemberLinear):
         super().__init__()
         self.in_features, self.out_features = in_features, out_features
         self.subnet_masks = SubnetMasks((in_features, out_features), n_subnets, sparsity)
-        self.weight = nn.Parameter(_uniform_(th.empty(in_features, out_features), in_features))
-        self.bias = nn.Parameter(_uniform_(th.empty(1, out_features), in_features))
+        self.weight = nn.Parameter(th.empty(in_features, out_features))
+        self.bias = nn.Parameter(th.empty(1, out_features))
+        self.reset_parameters()
 
     @property
     def n_members(self) -> int:
@@ -130,6 +141,11 @@ class MemberLayerNorm(nn.Module):
         self.features = features
         self.weight = nn.Parameter(th.ones(n_members, 1, features))
         self.bias = nn.Parameter(th.zeros(n_members, 1, features))
+
+    @th.no_grad()
+    def reset_parameters(self) -> None:
+        self.weight.fill_(1.0)
+        self.bias.zero_()
 
     def forward(self, x: th.Tensor, members: th.Tensor | None = None, detach: bool = False) -> th.Tensor:
         weight, bias = (self.weight.detach(), self.bias.detach()) if detach else (self.weight, self.bias)

@@ -15,7 +15,7 @@ from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from stable_baselines3.sac.policies import LOG_STD_MAX, LOG_STD_MIN, SACPolicy
 from torch import nn
 
-from sb3_omnet.common.layers import EnsembleMLP
+from sb3_omnet.common.layers import EnsembleMLP, MemberLayerNorm, MemberLinear
 
 EvalSubnets = Literal["mean", "per_episode", "current"]
 EVAL_SUBNETS = ("mean", "per_episode", "current")
@@ -258,6 +258,7 @@ class EnsembleSACPolicy(SACPolicy):
     :param critic_subnets: ``(n_subnets, sparsity)``: one critic network holding that many subnets
     :param actor_subnets: ``(n_subnets, sparsity)`` for a subnet actor, ``None`` for a dense actor
     :param layer_norm: layer normalisation in the hidden layers of actor and critic
+    :param actor_layer_norm: layer normalisation in the actor (``None``: as ``layer_norm``)
     :param dropout: dropout probability in the critic's hidden layers (DroQ)
     :param eval_subnets: what a subnet actor's ``predict`` uses outside training rollouts (see :class:`EnsembleActor`)
     :param features_extractor_class: features extractor (flattening by default)
@@ -283,6 +284,7 @@ class EnsembleSACPolicy(SACPolicy):
         critic_subnets: SubnetSpec | None = None,
         actor_subnets: SubnetSpec | None = None,
         layer_norm: bool = False,
+        actor_layer_norm: bool | None = None,
         dropout: float = 0.0,
         eval_subnets: EvalSubnets = "mean",
         features_extractor_class: type[BaseFeaturesExtractor] = FlattenExtractor,
@@ -293,6 +295,8 @@ class EnsembleSACPolicy(SACPolicy):
         **kwargs: Any,
     ) -> None:
         check_policy_args(observation_space, action_space, net_arch, n_critics, layer_norm, dropout, eval_subnets, kwargs)
+        if actor_layer_norm is not None and not isinstance(actor_layer_norm, bool):
+            raise ValueError(f"actor_layer_norm={actor_layer_norm!r} is not allowed: use True, False or None")
         if optimizer_kwargs is None and optimizer_class in (th.optim.Adam, th.optim.AdamW):
             optimizer_kwargs = {"fused": True}
         # read by make_actor / make_critic, which SACPolicy.__init__ calls
@@ -301,6 +305,7 @@ class EnsembleSACPolicy(SACPolicy):
             critic_subnets=critic_subnets,
             actor_subnets=actor_subnets,
             layer_norm=layer_norm,
+            actor_layer_norm=actor_layer_norm,
             dropout=dropout,
         )
         self._eval_subnets: EvalSubnets = eval_subnets
@@ -320,10 +325,11 @@ class EnsembleSACPolicy(SACPolicy):
 
     def make_actor(self, features_extractor: BaseFeaturesExtractor | None = None) -> EnsembleActor:  # type: ignore[override]
         kwargs = self._update_features_extractor(self.net_args, features_extractor)
+        layer_norm = self._ensemble_kwargs["actor_layer_norm"]
         return EnsembleActor(
             **kwargs,
             subnets=self._ensemble_kwargs["actor_subnets"],
-            layer_norm=self._ensemble_kwargs["layer_norm"],
+            layer_norm=self._ensemble_kwargs["layer_norm"] if layer_norm is None else layer_norm,
             eval_subnets=self._eval_subnets,
         ).to(self.device)
 
@@ -342,6 +348,20 @@ class EnsembleSACPolicy(SACPolicy):
             data.pop(key, None)
         data.update(self._ensemble_kwargs, eval_subnets=self._eval_subnets)
         return data
+
+    def set_training_mode(self, mode: bool) -> None:
+        super().set_training_mode(mode)
+        # DroQ: dropout stays active in the target critic during training
+        if self._ensemble_kwargs["dropout"] > 0:
+            self.critic_target.set_training_mode(mode)
+
+    @th.no_grad()
+    def reset_parameters(self) -> None:
+        """Re-initialise actor and critic (masks are kept) and copy the critic into the target critic."""
+        for module in (*self.actor.modules(), *self.critic.modules()):
+            if isinstance(module, (MemberLinear, MemberLayerNorm)):
+                module.reset_parameters()
+        self.critic_target.load_state_dict(self.critic.state_dict())
 
     def predict(
         self,

@@ -83,7 +83,7 @@ class OMNetSACPolicy(EnsembleSACPolicy):
 
     def _get_constructor_parameters(self) -> dict[str, Any]:
         data = super()._get_constructor_parameters()
-        for key in ("n_critics", "critic_subnets", "actor_subnets", "dropout"):
+        for key in ("n_critics", "critic_subnets", "actor_subnets", "actor_layer_norm", "dropout"):
             data.pop(key, None)
         data.update(n_subnets=self.n_subnets, sparsity=self.sparsity, subnet_actor=self.subnet_actor)
         return data

@@ -1,0 +1,44 @@
+"""DroQ and Sin-DroQ (Hiraoka et al. 2022, "Dropout Q-Functions for Doubly Efficient RL")."""
+
+from typing import Any, ClassVar
+
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.type_aliases import GymEnv
+
+from sb3_omnet.common.ensemble_sac import EnsembleSAC
+from sb3_omnet.droq.policies import DroQPolicy, SinDroQPolicy
+
+
+class DroQ(EnsembleSAC):
+    """
+    DroQ: two critics whose hidden layers are Linear -> Dropout -> LayerNorm -> ReLU, replay ratio 20, one
+    actor + entropy update per 20 critic updates. Dropout is active in the TD target (the target critic runs in
+    training mode) and in the actor loss, which uses the MEAN of the two critics. The dropout rate is a policy
+    kwarg (``policy_kwargs=dict(dropout=0.01)``, DroQ's default); the paper's per-environment rates are in
+    :mod:`sb3_omnet.presets`.
+
+    :param policy: ``"MlpPolicy"`` or a policy class
+    :param env: the environment or its registered id
+    :param kwargs: every argument of :class:`~sb3_omnet.common.ensemble_sac.EnsembleSAC`
+    """
+
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": DroQPolicy}
+
+    def __init__(self, policy: str | type[DroQPolicy], env: GymEnv | str, **kwargs: Any) -> None:
+        kwargs.setdefault("n_updated_critics", None)
+        kwargs.setdefault("n_target_critics", None)
+        kwargs.setdefault("actor_q_reduction", "mean")
+        super().__init__(policy, env, **kwargs)
+
+
+class SinDroQ(DroQ):
+    """
+    Sin-DroQ: DroQ with ONE dropout critic, the single-network version proposed in the DroQ paper.
+
+    :param policy: ``"MlpPolicy"`` or a policy class
+    :param env: the environment or its registered id
+    :param kwargs: every argument of :class:`~sb3_omnet.common.ensemble_sac.EnsembleSAC`
+    """
+
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": SinDroQPolicy}
+    required_n_critics = 1

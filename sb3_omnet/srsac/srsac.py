@@ -1,0 +1,54 @@
+"""SR-SAC and SR-Sin-SAC (D'Oro et al. 2022, "Sample-Efficient RL by Breaking the Replay Ratio Barrier")."""
+
+from typing import Any, ClassVar
+
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.type_aliases import GymEnv
+
+from sb3_omnet.sac20.policies import SAC20Policy, SinSACPolicy
+from sb3_omnet.sac20.sac20 import SAC20
+
+
+class SRSAC(SAC20):
+    """
+    SR-SAC: SAC-20 with a full reset every ``reset_interval`` env steps: actor, critics, target critics and the
+    entropy coefficient are re-initialised and every optimizer state is dropped; the replay buffer is kept.
+    The reset happens right after the env step that reaches a multiple of ``reset_interval``, before that
+    step's updates.
+
+    :param policy: ``"MlpPolicy"`` (two critics) or a policy class
+    :param env: the environment or its registered id
+    :param reset_interval: env steps between resets (the OMNet paper: 100_000)
+    :param kwargs: every argument of :class:`~sb3_omnet.common.ensemble_sac.EnsembleSAC`
+    """
+
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": SAC20Policy}
+
+    def __init__(
+        self, policy: str | type[SAC20Policy], env: GymEnv | str, reset_interval: int = 100_000, **kwargs: Any
+    ) -> None:
+        if isinstance(reset_interval, bool) or not isinstance(reset_interval, int) or reset_interval < 1:
+            raise ValueError(f"reset_interval={reset_interval!r} is not allowed: use an int >= 1 (env steps between resets)")
+        self.reset_interval = reset_interval
+        self.n_resets = 0
+        super().__init__(policy, env, **kwargs)
+
+    def _on_step(self) -> None:
+        super()._on_step()
+        if self.num_timesteps // self.reset_interval > self.n_resets:
+            self.reset_networks()
+            self.n_resets += 1
+            self.logger.record("train/n_resets", self.n_resets)
+
+
+class SRSinSAC(SRSAC):
+    """
+    SR-Sin-SAC: SR-SAC with ONE critic.
+
+    :param policy: ``"MlpPolicy"`` (one critic) or a policy class
+    :param env: the environment or its registered id
+    :param kwargs: every argument of :class:`SRSAC`
+    """
+
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": SinSACPolicy}
+    required_n_critics = 1

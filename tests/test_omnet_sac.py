@@ -321,6 +321,7 @@ def test_learn_logs_subnet_statistics(tmp_path):
         (dict(net_arch=[64, -1]), "net_arch"),
         (dict(use_sde=True), "use_sde=True"),
         (dict(bogus=1), "bogus"),
+        (dict(n_critics=2), "n_critics=2"),
     ],
 )
 def test_bad_policy_kwargs_raise_value_error(policy_kwargs, match):

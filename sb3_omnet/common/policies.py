@@ -2,7 +2,7 @@
 
 from collections.abc import Iterator
 from contextlib import contextmanager
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 import torch as th
@@ -375,6 +375,15 @@ class EnsembleSACPolicy(SACPolicy):
             batched = observation.ndim > len(self.observation_space.shape or ())
             self.actor.begin_episodes(len(observation) if batched else 1, episode_start)
         return super().predict(observation, state, episode_start, deterministic)
+
+
+class ConfiguredEnsemblePolicy(EnsembleSACPolicy):
+    """An :class:`EnsembleSACPolicy` whose subclasses only change defaults, listed in ``defaults``."""
+
+    defaults: ClassVar[dict[str, Any]] = {}
+
+    def __init__(self, observation_space: spaces.Space, action_space: spaces.Box, lr_schedule: Schedule, **kwargs: Any):
+        super().__init__(observation_space, action_space, lr_schedule, **{**self.defaults, **kwargs})
 
 
 def check_policy_args(

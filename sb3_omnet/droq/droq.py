@@ -1,19 +1,18 @@
 """DroQ and Sin-DroQ (Hiraoka et al. 2022, "Dropout Q-Functions for Doubly Efficient RL")."""
 
-from typing import Any, ClassVar
+from typing import ClassVar
 
 from stable_baselines3.common.policies import BasePolicy
-from stable_baselines3.common.type_aliases import GymEnv
 
-from sb3_omnet.common.ensemble_sac import EnsembleSAC
 from sb3_omnet.droq.policies import DroQPolicy, SinDroQPolicy
+from sb3_omnet.sac20.sac20 import SAC20
 
 
-class DroQ(EnsembleSAC):
+class DroQ(SAC20):
     """
-    DroQ: two critics whose hidden layers are Linear -> Dropout -> LayerNorm -> ReLU, replay ratio 20, one
-    actor + entropy update per 20 critic updates. Dropout is active in the TD target (the target critic runs in
-    training mode) and in the actor loss, which uses the MEAN of the two critics. The dropout rate is a policy
+    DroQ: SAC-20 (replay ratio 20, one actor + entropy update per 20 critic updates) with two critics whose
+    hidden layers are Linear -> Dropout -> LayerNorm -> ReLU. Dropout is active in the TD target (the target
+    critic runs in training mode) and in the actor loss, which uses the MEAN of the two critics. The dropout rate is a policy
     kwarg (``policy_kwargs=dict(dropout=0.01)``, DroQ's default); the paper's per-environment rates are in
     :mod:`sb3_omnet.presets`.
 
@@ -23,12 +22,6 @@ class DroQ(EnsembleSAC):
     """
 
     policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": DroQPolicy}
-
-    def __init__(self, policy: str | type[DroQPolicy], env: GymEnv | str, **kwargs: Any) -> None:
-        kwargs.setdefault("n_updated_critics", None)
-        kwargs.setdefault("n_target_critics", None)
-        kwargs.setdefault("actor_q_reduction", "mean")
-        super().__init__(policy, env, **kwargs)
 
 
 class SinDroQ(DroQ):

@@ -1,55 +1,24 @@
 """DroQ's networks: critics whose hidden layers are Linear -> Dropout -> LayerNorm -> ReLU."""
 
-from typing import Any
+from typing import Any, ClassVar
 
-from gymnasium import spaces
-from stable_baselines3.common.type_aliases import Schedule
-
-from sb3_omnet.common.policies import EnsembleSACPolicy
+from sb3_omnet.common.policies import ConfiguredEnsemblePolicy
 
 
-class DroQPolicy(EnsembleSACPolicy):
+class DroQPolicy(ConfiguredEnsemblePolicy):
     """
-    :class:`~sb3_omnet.common.policies.EnsembleSACPolicy` with DroQ's two dropout + LayerNorm critics.
-    Dropout stays active in the target critic and in the actor loss (training mode); the actor is SAC's
-    dense actor, without dropout or LayerNorm, as in DroQ.
+    :class:`~sb3_omnet.common.policies.EnsembleSACPolicy` with DroQ's two dropout + LayerNorm critics
+    (dropout 0.01 by default). Dropout stays active in the target critic and in the actor loss (training
+    mode); the actor is SAC's dense actor, without dropout or LayerNorm, as in DroQ.
     """
 
-    def __init__(
-        self,
-        observation_space: spaces.Space,
-        action_space: spaces.Box,
-        lr_schedule: Schedule,
-        n_critics: int = 2,
-        dropout: float = 0.01,
-        layer_norm: bool = True,
-        actor_layer_norm: bool | None = False,
-        **kwargs: Any,
-    ) -> None:
-        super().__init__(
-            observation_space,
-            action_space,
-            lr_schedule,
-            n_critics=n_critics,
-            dropout=dropout,
-            layer_norm=layer_norm,
-            actor_layer_norm=actor_layer_norm,
-            **kwargs,
-        )
+    defaults: ClassVar[dict[str, Any]] = {"n_critics": 2, "dropout": 0.01, "layer_norm": True, "actor_layer_norm": False}
 
 
-class SinDroQPolicy(DroQPolicy):
+class SinDroQPolicy(ConfiguredEnsemblePolicy):
     """:class:`DroQPolicy` with ONE critic (Sin-DroQ)."""
 
-    def __init__(
-        self,
-        observation_space: spaces.Space,
-        action_space: spaces.Box,
-        lr_schedule: Schedule,
-        n_critics: int = 1,
-        **kwargs: Any,
-    ) -> None:
-        super().__init__(observation_space, action_space, lr_schedule, n_critics=n_critics, **kwargs)
+    defaults: ClassVar[dict[str, Any]] = {**DroQPolicy.defaults, "n_critics": 1}
 
 
 MlpPolicy = DroQPolicy

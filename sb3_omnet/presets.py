@@ -1,31 +1,47 @@
 """
-The paper's per-environment settings, in one place (the command line and the sweep grids read them).
+The paper's hyperparameters per algorithm and environment, read from the package's hyperparameter files
+(``sb3_omnet/hyperparams/<algo>.yml``, the rl_zoo3 format): those files are the one place they live, and the
+command line, the sweeps and the Python API all read them.
 
-- DroQ / Sin-DroQ dropout rates: the OMNet paper's Appendix C (tuned per environment).
-- REDQ's target entropy: the REDQ reference code's default (``target_entropy='mbpo'``), per environment.
-  Every other algorithm keeps SAC's ``-action_dim``.
+- DroQ / Sin-DroQ dropout rates per environment: the OMNet paper's Appendix C.
+- REDQ's target entropy on the paper's four environments: the REDQ reference code's default (``'mbpo'``).
 """
 
+from functools import cache
+from pathlib import Path
 from typing import Any
 
+import yaml
+
+HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
 PAPER_ENVS = ("Hopper-v4", "Walker2d-v4", "Ant-v4", "Humanoid-v4")
+# keys of a hyperparameter entry that rl_zoo3 consumes itself instead of passing them to the algorithm
+ZOO_KEYS = frozenset({"n_timesteps", "policy", "n_envs", "env_wrapper", "vec_env_wrapper", "normalize", "frame_stack",
+                      "callback", "env_kwargs", "eval_env_kwargs"})  # fmt: skip
 
-DROQ_DROPOUT = {"Hopper-v4": 0.001, "Walker2d-v4": 0.003, "Ant-v4": 0.01, "Humanoid-v4": 0.03}
-SINDROQ_DROPOUT = {"Hopper-v4": 0.001, "Walker2d-v4": 0.01, "Ant-v4": 0.1, "Humanoid-v4": 0.01}
-REDQ_TARGET_ENTROPY = {"Hopper-v4": -1.0, "Walker2d-v4": -3.0, "Ant-v4": -4.0, "Humanoid-v4": -2.0}
+
+@cache
+def load_hyperparams_file(algo: str) -> dict[str, dict[str, Any]]:
+    """:return: the parsed hyperparameter file of ``algo`` (one entry per env id, and ``"default"``)"""
+    path = HYPERPARAMS_DIR / f"{algo}.yml"
+    if not path.is_file():
+        known = sorted(p.stem for p in HYPERPARAMS_DIR.glob("*.yml"))
+        raise ValueError(f"no hyperparameter file for algorithm {algo!r}; known: {', '.join(known)}")
+    with open(path) as file:
+        return yaml.safe_load(file)
 
 
-def paper_preset(algo: str, env_id: str) -> dict[str, Any]:
+def paper_hyperparams(algo: str, env_id: str) -> dict[str, Any]:
     """
-    The per-environment hyperparameters the paper's comparison uses for ``algo`` on ``env_id``, as keyword
-    arguments of the algorithm (empty where the algorithm's defaults apply).
+    The paper's constructor arguments of ``algo`` on ``env_id`` (the env's entry, or ``"default"``), ready for
+    ``ALGORITHMS[algo]("MlpPolicy", env_id, **paper_hyperparams(algo, env_id))``.
 
-    :param algo: a key of ``sb3_omnet.ALGORITHMS`` (``"droq"``, ``"redq"``, ...)
+    :param algo: a key of ``sb3_omnet.ALGORITHMS`` (``"omnet"``, ``"droq"``, ``"redq"``, ...)
     :param env_id: a gymnasium environment id
     """
-    if algo in ("droq", "sindroq"):
-        rates = DROQ_DROPOUT if algo == "droq" else SINDROQ_DROPOUT
-        return {"policy_kwargs": {"dropout": rates[env_id]}} if env_id in rates else {}
-    if algo == "redq" and env_id in REDQ_TARGET_ENTROPY:
-        return {"target_entropy": REDQ_TARGET_ENTROPY[env_id]}
-    return {}
+    table = load_hyperparams_file(algo)
+    entry = dict(table.get(env_id, table["default"]))
+    kwargs = {key: value for key, value in entry.items() if key not in ZOO_KEYS}
+    if isinstance(kwargs.get("policy_kwargs"), str):  # rl_zoo3 writes policy kwargs as a Python expression
+        kwargs["policy_kwargs"] = eval(kwargs["policy_kwargs"], {"__builtins__": {}}, {"dict": dict})
+    return kwargs

@@ -7,7 +7,7 @@ import torch as th
 from stable_baselines3 import SAC
 
 from sb3_omnet import ALGORITHMS, REDQ, SAC20, SRSAC, DroQ, OMNetSAC, SinDroQ, SinSAC, SRSinSAC
-from sb3_omnet.presets import paper_preset
+from sb3_omnet.presets import PAPER_ENVS, paper_hyperparams
 from tests.conftest import Recorder, fill_buffer
 
 OURS = {name: cls for name, cls in ALGORITHMS.items() if cls is not SAC}
@@ -146,11 +146,29 @@ def test_parameter_counts():
     assert count(small(REDQ).critic) == 5 * count(sac20.critic)
 
 
-def test_presets():
-    assert paper_preset("droq", "Hopper-v4") == {"policy_kwargs": {"dropout": 0.001}}
-    assert paper_preset("sindroq", "Ant-v4") == {"policy_kwargs": {"dropout": 0.1}}
-    assert paper_preset("redq", "Humanoid-v4") == {"target_entropy": -2.0}
-    assert paper_preset("omnet", "Hopper-v4") == {} and paper_preset("droq", "Pendulum-v1") == {}
+def test_paper_hyperparams():
+    # the OMNet paper's Appendix C dropout rates, and REDQ's 'mbpo' target entropies
+    droq = {"Hopper-v4": 0.001, "Walker2d-v4": 0.003, "Ant-v4": 0.01, "Humanoid-v4": 0.03}
+    sindroq = {"Hopper-v4": 0.001, "Walker2d-v4": 0.01, "Ant-v4": 0.1, "Humanoid-v4": 0.01}
+    redq = {"Hopper-v4": -1.0, "Walker2d-v4": -3.0, "Ant-v4": -4.0, "Humanoid-v4": -2.0}
+    for env in PAPER_ENVS:
+        assert paper_hyperparams("droq", env)["policy_kwargs"]["dropout"] == droq[env]
+        assert paper_hyperparams("sindroq", env)["policy_kwargs"]["dropout"] == sindroq[env]
+        assert paper_hyperparams("redq", env)["target_entropy"] == redq[env]
+        omnet = paper_hyperparams("omnet", env)
+        assert omnet["policy_kwargs"]["n_subnets"] == 5 and omnet["policy_kwargs"]["sparsity"] == 0.5
+        assert (omnet["gradient_steps"], omnet["policy_delay"], omnet["learning_starts"]) == (20, 20, 5000)
+    assert paper_hyperparams("droq", "Pendulum-v1")["policy_kwargs"]["dropout"] == 0.01
+    assert paper_hyperparams("redq", "MountainCarContinuous-v0")["target_entropy"] == "auto"
+    assert paper_hyperparams("sac", "Hopper-v4")["gradient_steps"] == 1
+
+
+@pytest.mark.parametrize("name", sorted(ALGORITHMS))
+def test_every_hyperparameter_entry_builds(name):
+    cls = ALGORITHMS[name]
+    for env in ("Pendulum-v1", "default"):
+        kwargs = paper_hyperparams(name, env)
+        cls("MlpPolicy", "Pendulum-v1", **kwargs)  # every key is an argument the algorithm accepts
 
 
 def test_bad_sibling_args():

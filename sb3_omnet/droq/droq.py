@@ -14,7 +14,7 @@ class DroQ(SAC20):
     hidden layers are Linear -> Dropout -> LayerNorm -> ReLU. Dropout is active in the TD target (the target
     critic runs in training mode) and in the actor loss, which uses the MEAN of the two critics. The dropout rate is a policy
     kwarg (``policy_kwargs=dict(dropout=0.01)``, DroQ's default); the paper's per-environment rates are in
-    :mod:`sb3_omnet.presets`.
+    ``sb3_omnet/hyperparams/droq.yml``.
 
     :param policy: ``"MlpPolicy"`` or a policy class
     :param env: the environment or its registered id

@@ -1,0 +1,22 @@
+# SAC (Stable-Baselines3's own), replay ratio 1: the paper's plain SAC baseline.
+# Keys are gymnasium env ids; "default" serves any other Box env.
+Hopper-v4: &paper
+  n_timesteps: 300000
+  policy: 'MlpPolicy'
+  learning_starts: 5000
+  batch_size: 256
+  learning_rate: 3.0e-4
+  gradient_steps: 1
+  train_freq: 1
+Walker2d-v4: *paper
+Ant-v4: *paper
+Humanoid-v4: *paper
+PointMaze2D-v0:
+  <<: *paper
+  n_timesteps: 30000
+  learning_starts: 1000
+Pendulum-v1:
+  <<: *paper
+  n_timesteps: 5000
+  learning_starts: 1000
+default: *paper

@@ -1,0 +1,23 @@
+# Sin-SAC: SAC-20 with ONE critic.
+# Keys are gymnasium env ids; "default" serves any other Box env.
+Hopper-v4: &paper
+  n_timesteps: 300000
+  policy: 'MlpPolicy'
+  learning_starts: 5000
+  batch_size: 256
+  learning_rate: 3.0e-4
+  gradient_steps: 20
+  policy_delay: 20
+  policy_kwargs: "dict(net_arch=[256, 256])"
+Walker2d-v4: *paper
+Ant-v4: *paper
+Humanoid-v4: *paper
+PointMaze2D-v0:
+  <<: *paper
+  n_timesteps: 30000
+  learning_starts: 1000
+Pendulum-v1:
+  <<: *paper
+  n_timesteps: 5000
+  learning_starts: 1000
+default: *paper

@@ -3,6 +3,7 @@
 from importlib.metadata import PackageNotFoundError, version
 
 from stable_baselines3 import SAC
+from stable_baselines3.common.base_class import BaseAlgorithm
 
 from sb3_omnet.common.callbacks import SubnetEpisodeCallback
 from sb3_omnet.common.ensemble_sac import EnsembleSAC
@@ -18,7 +19,7 @@ except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0.0.0"
 
 #: every algorithm of the paper's comparison; ``SAC`` is Stable-Baselines3's own (replay ratio 1)
-ALGORITHMS = {
+ALGORITHMS: dict[str, type[BaseAlgorithm]] = {
     "omnet": OMNetSAC,
     "sac": SAC,
     "sac20": SAC20,

@@ -17,7 +17,7 @@ HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
 PAPER_ENVS = ("Hopper-v4", "Walker2d-v4", "Ant-v4", "Humanoid-v4")
 # keys of a hyperparameter entry that rl_zoo3 consumes itself instead of passing them to the algorithm
 ZOO_KEYS = frozenset({"n_timesteps", "policy", "n_envs", "env_wrapper", "vec_env_wrapper", "normalize", "frame_stack",
-                      "callback", "env_kwargs", "eval_env_kwargs"})  # fmt: skip
+                      "callback", "env_kwargs", "monitor_kwargs", "noise_type", "noise_std"})  # fmt: skip
 
 
 @cache

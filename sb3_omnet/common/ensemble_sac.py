@@ -13,6 +13,7 @@ ONE network) and in three rules applied to it at every gradient step:
 The whole update step reads top to bottom in :meth:`EnsembleSAC.train`.
 """
 
+import time
 from typing import Any, ClassVar, Literal, NamedTuple
 
 import numpy as np
@@ -266,6 +267,7 @@ class EnsembleSAC(SAC):
             optimizer.step()
 
     def train(self, gradient_steps: int, batch_size: int = 64) -> None:
+        started = time.perf_counter()
         self.policy.set_training_mode(True)
         optimizers: list[th.optim.Optimizer] = [self.actor.optimizer, self.critic.optimizer]
         if self.ent_coef_optimizer is not None:
@@ -317,7 +319,8 @@ class EnsembleSAC(SAC):
 
         self._count_updates(draws, gradient_steps, len(actor_stats))
         self._n_updates += gradient_steps
-        self._log_train(critic_losses, actor_stats)
+        self._log_train(critic_losses, actor_stats)  # synchronises: the time below includes the device's work
+        self.logger.record_mean("time/grad_steps_per_sec", gradient_steps / (time.perf_counter() - started))
 
     def reset_networks(self) -> None:
         """

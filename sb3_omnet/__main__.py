@@ -1,0 +1,3 @@
+from sb3_omnet.cli import main
+
+main()

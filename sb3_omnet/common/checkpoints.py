@@ -1,0 +1,117 @@
+"""Checkpoints that a crash cannot corrupt: model, masks, optimizer states and replay buffer, written atomically."""
+
+import os
+import re
+from collections.abc import Callable
+from pathlib import Path
+
+from stable_baselines3.common.callbacks import CheckpointCallback
+
+
+def atomic_write(write: Callable[[str], None], path: str | Path) -> None:
+    """
+    Write ``path`` through a temporary file and an atomic rename, so that a process killed at any moment
+    leaves either the previous file or the complete new one, never a half-written file.
+
+    :param write: writes a complete file at the path it is given
+    :param path: the final path
+    """
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp")
+    write(str(tmp))
+    with open(tmp, "rb") as file:
+        os.fsync(file.fileno())
+    os.replace(tmp, path)
+    directory = os.open(path.parent, os.O_RDONLY)
+    try:
+        os.fsync(directory)
+    finally:
+        os.close(directory)
+
+
+_CHECKPOINT = re.compile(r"^(?P<prefix>.+)_(?P<steps>\d+)_steps\.zip$")
+
+
+def replay_buffer_of(model_path: str | Path) -> Path | None:
+    """
+    :param model_path: a model zip: a checkpoint ``<prefix>_<N>_steps.zip`` or a final model
+    :return: the replay buffer saved with it (``<prefix>_replay_buffer_<N>_steps.pkl``, else
+        ``replay_buffer.pkl`` beside it), or ``None`` when there is none
+    """
+    path = Path(model_path)
+    match = _CHECKPOINT.match(path.name)
+    candidates = [path.parent / "replay_buffer.pkl"]
+    if match:
+        candidates.insert(0, path.parent / f"{match['prefix']}_replay_buffer_{match['steps']}_steps.pkl")
+    return next((c for c in candidates if c.is_file()), None)
+
+
+class AtomicCheckpointCallback(CheckpointCallback):
+    """
+    SB3's ``CheckpointCallback`` (same file names), with every file written atomically, the replay buffer saved
+    by default, and only the newest ``keep_replay_buffers`` buffers kept (buffers are large; models are not).
+    The replay buffer is written before the model, so a model checkpoint always has its buffer.
+
+    A checkpoint due at env step N is written when step N is complete: its transition stored and its gradient
+    steps done (at the start of the next rollout, or at the end of training). SB3's callback saves inside step N,
+    before either, so resuming from it would lose that transition and its updates.
+
+    :param save_freq: save every ``save_freq`` calls (env steps per env)
+    :param save_path: folder of the checkpoints
+    :param name_prefix: file name prefix
+    :param save_replay_buffer: save the replay buffer with each checkpoint
+    :param save_vecnormalize: save the ``VecNormalize`` statistics with each checkpoint
+    :param keep_replay_buffers: how many replay-buffer files to keep (newest first)
+    :param verbose: 2 prints every saved path
+    """
+
+    def __init__(
+        self,
+        save_freq: int,
+        save_path: str,
+        name_prefix: str = "rl_model",
+        save_replay_buffer: bool = True,
+        save_vecnormalize: bool = True,
+        keep_replay_buffers: int = 1,
+        verbose: int = 0,
+    ) -> None:
+        super().__init__(save_freq, save_path, name_prefix, save_replay_buffer, save_vecnormalize, verbose)
+        self.keep_replay_buffers = keep_replay_buffers
+        self._due = False
+
+    def _on_step(self) -> bool:
+        if self.n_calls % self.save_freq == 0:
+            self._due = True
+        return True
+
+    def _on_rollout_start(self) -> None:
+        if self._due:
+            self.save_checkpoint()
+
+    def _on_training_end(self) -> None:
+        if self._due:
+            self.save_checkpoint()
+
+    def save_checkpoint(self) -> str:
+        """Write one checkpoint now; :return: the model's path."""
+        self._due = False
+        if self.save_replay_buffer and getattr(self.model, "replay_buffer", None) is not None:
+            buffer_path = self._checkpoint_path("replay_buffer_", extension="pkl")
+            atomic_write(self.model.save_replay_buffer, buffer_path)  # type: ignore[attr-defined]
+            self._drop_old_replay_buffers()
+        vec_normalize = self.model.get_vec_normalize_env()
+        if self.save_vecnormalize and vec_normalize is not None:
+            atomic_write(vec_normalize.save, self._checkpoint_path("vecnormalize_", extension="pkl"))
+        model_path = self._checkpoint_path(extension="zip")
+        atomic_write(self.model.save, model_path)
+        if self.verbose >= 2:
+            print(f"Saving checkpoint to {model_path}")
+        return model_path
+
+    def _drop_old_replay_buffers(self) -> None:
+        pattern = re.compile(rf"^{re.escape(self.name_prefix)}_replay_buffer_(\d+)_steps\.pkl$")
+        buffers = sorted(
+            (int(m.group(1)), name) for name in os.listdir(self.save_path) if (m := pattern.match(name)) is not None
+        )
+        for _, name in buffers[: -self.keep_replay_buffers]:
+            os.remove(os.path.join(self.save_path, name))

@@ -1,0 +1,47 @@
+"""The TensorBoard dashboard: a custom-scalars layout that groups this package's logged values."""
+
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.logger import TensorBoardOutputFormat
+
+# category -> chart -> ["Multiline", [tag regexes]] (TensorBoard's custom_scalars plugin format)
+LAYOUT: dict[str, dict[str, list]] = {
+    "Returns": {
+        "train episode return": ["Multiline", [r"rollout/ep_rew_mean"]],
+        "evaluation return": ["Multiline", [r"eval/mean_reward"]],
+        "return per actor subnet": ["Multiline", [r"subnets/ep_rew_mean_\d+"]],
+    },
+    "Losses": {
+        "critic loss": ["Multiline", [r"train/critic_loss"]],
+        "actor loss": ["Multiline", [r"train/actor_loss"]],
+        "entropy coefficient": ["Multiline", [r"train/ent_coef", r"train/ent_coef_loss"]],
+    },
+    "Value estimation": {
+        "Q spread across critics / subnets": ["Multiline", [r"train/q_std"]],
+        "Q bias": ["Multiline", [r"bias/.*"]],
+    },
+    "Subnets": {
+        "critic subnet updates": ["Multiline", [r"subnets/critic_updates_\d+"]],
+        "actor subnet updates": ["Multiline", [r"subnets/actor_updates_\d+"]],
+        "rollout episodes per actor subnet": ["Multiline", [r"subnets/rollout_episodes_\d+"]],
+    },
+    "Speed": {
+        "env steps per second": ["Multiline", [r"time/fps"]],
+        "gradient steps per second": ["Multiline", [r"time/grad_steps_per_sec"]],
+    },
+}
+
+
+class TensorBoardLayoutCallback(BaseCallback):
+    """
+    Write :data:`LAYOUT` into the run's TensorBoard events at the start of training, so that
+    ``tensorboard --logdir runs`` opens with grouped charts comparing every run of the folder.
+    """
+
+    def _on_training_start(self) -> None:
+        for output in self.model.logger.output_formats:
+            if isinstance(output, TensorBoardOutputFormat):
+                output.writer.add_custom_scalars(LAYOUT)
+                output.writer.flush()
+
+    def _on_step(self) -> bool:
+        return True

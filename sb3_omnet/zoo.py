@@ -1,0 +1,196 @@
+"""
+rl_zoo3 integration: this package's algorithms in rl_zoo3's algorithm and sampler tables, its hyperparameter
+files as the default configuration, atomic checkpoints with the replay buffer, resuming in place, and the
+TensorBoard layout. ``sb3-omnet train`` runs rl_zoo3's own ``train`` with :class:`OMNetExperimentManager`.
+"""
+
+import contextlib
+import inspect
+import os
+from typing import Any
+
+import numpy as np
+import optuna
+from rl_zoo3 import hyperparams_opt
+from rl_zoo3 import utils as zoo_utils
+from rl_zoo3.exp_manager import ExperimentManager
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.callbacks import CheckpointCallback, EvalCallback
+from stable_baselines3.common.vec_env import VecEnv
+
+from sb3_omnet import ALGORITHMS
+from sb3_omnet.common.checkpoints import AtomicCheckpointCallback, replay_buffer_of
+from sb3_omnet.common.tensorboard import TensorBoardLayoutCallback
+from sb3_omnet.presets import ZOO_KEYS
+
+NET_ARCHS = {"small": [64, 64], "medium": [256, 256], "big": [400, 300]}
+
+
+class UsageError(Exception):
+    """A problem with what the user asked for (algorithm, env, hyperparameters): reported in one line, exit code 2."""
+
+
+def convert_params(sampled: dict[str, Any]) -> dict[str, Any]:
+    """Turn an Optuna trial's raw values into constructor arguments (rl_zoo3's converter interface)."""
+    raw = dict(sampled)
+    params: dict[str, Any] = {
+        "gamma": 1.0 - raw.pop("one_minus_gamma"),
+        "batch_size": 2 ** raw.pop("batch_size_pow"),
+        "policy_kwargs": {"net_arch": NET_ARCHS[raw.pop("net_arch")]},
+    }
+    for key in ("sparsity", "n_subnets", "dropout"):
+        if key in raw:
+            params["policy_kwargs"][key] = raw.pop(key)
+    params.update(raw)
+    return params
+
+
+def sample_sac_family_params(trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict) -> dict[str, Any]:
+    """Optuna sampler of the SAC parameters shared by every algorithm here (replay ratio and delay stay as configured)."""
+    return convert_params(_sample_common(trial))
+
+
+def sample_omnet_params(trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict) -> dict[str, Any]:
+    """Optuna sampler of OMNet: sparsity and number of subnets, plus the usual SAC parameters."""
+    raw = _sample_common(trial)
+    raw["sparsity"] = trial.suggest_float("sparsity", 0.1, 0.9)
+    raw["n_subnets"] = trial.suggest_int("n_subnets", 2, 10)
+    return convert_params(raw)
+
+
+def sample_droq_params(trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict) -> dict[str, Any]:
+    """Optuna sampler of DroQ: the dropout rate (the paper's range), plus the usual SAC parameters."""
+    raw = _sample_common(trial)
+    raw["dropout"] = trial.suggest_float("dropout", 0.001, 0.1, log=True)
+    return convert_params(raw)
+
+
+def _sample_common(trial: optuna.Trial) -> dict[str, Any]:
+    return {
+        "one_minus_gamma": trial.suggest_float("one_minus_gamma", 0.001, 0.03, log=True),
+        "batch_size_pow": trial.suggest_int("batch_size_pow", 7, 9),
+        "learning_rate": trial.suggest_float("learning_rate", 1e-4, 1e-3, log=True),
+        "tau": trial.suggest_float("tau", 0.002, 0.02, log=True),
+        "net_arch": trial.suggest_categorical("net_arch", list(NET_ARCHS)),
+    }
+
+
+def register() -> None:
+    """Add this package's algorithms and samplers to rl_zoo3's tables (idempotent)."""
+    zoo_utils.ALGOS.update(ALGORITHMS)
+    for name in ALGORITHMS:
+        if name == "sac":
+            continue  # rl_zoo3's own SAC sampler
+        sampler = {"omnet": sample_omnet_params, "droq": sample_droq_params, "sindroq": sample_droq_params}.get(
+            name, sample_sac_family_params
+        )
+        hyperparams_opt.HYPERPARAMS_SAMPLER[name] = sampler
+        hyperparams_opt.HYPERPARAMS_CONVERTER[name] = convert_params  # type: ignore[assignment]
+
+
+def accepted_hyperparameters(algo: str) -> set[str]:
+    """Every hyperparameter key a file or ``-params`` may give ``algo``: its constructor arguments and rl_zoo3's keys."""
+    names: set[str] = set(ZOO_KEYS)
+    for klass in ALGORITHMS[algo].__mro__:
+        if "__init__" not in klass.__dict__:
+            continue
+        parameters = inspect.signature(klass.__dict__["__init__"]).parameters.values()
+        names |= {p.name for p in parameters if p.kind not in (p.VAR_KEYWORD, p.VAR_POSITIONAL)}
+        if not any(p.kind == p.VAR_KEYWORD for p in parameters):
+            break
+    return names - {"self", "env", "_init_setup_model", "tensorboard_log", "seed", "verbose", "device"}
+
+
+class OMNetExperimentManager(ExperimentManager):
+    """
+    rl_zoo3's ``ExperimentManager`` with: checkpoints written atomically with their replay buffer, the
+    TensorBoard layout, and resuming in place: ``-i/--resume CHECKPOINT`` continues the run in the checkpoint's
+    folder with the same step counters (``-n`` is the run's total budget), the same TensorBoard curves and the
+    same ``evaluations.npz``.
+    """
+
+    def __init__(self, args: Any, algo: str, env_id: str, *rest: Any, **kwargs: Any) -> None:
+        super().__init__(args, algo, env_id, *rest, **kwargs)
+        if self.trained_agent:
+            self.save_path = os.path.dirname(os.path.abspath(self.trained_agent))
+            self.params_path = os.path.join(self.save_path, self.env_name)
+
+    @property
+    def tb_log_name(self) -> str:
+        """One TensorBoard run per experiment folder, stable across resumes."""
+        return f"{self.algo}_{os.path.basename(self.save_path)}"
+
+    def setup_experiment(self) -> tuple[BaseAlgorithm, dict[str, Any]] | None:
+        try:
+            return super().setup_experiment()
+        except (ValueError, TypeError) as error:
+            if isinstance(error, TypeError) and "argument" not in str(error):
+                raise
+            raise UsageError(str(error)) from error
+
+    def _preprocess_hyperparams(self, hyperparams: dict[str, Any]) -> Any:
+        processed = super()._preprocess_hyperparams(hyperparams)
+        if self.trained_agent:  # a resumed run appends to its episode log
+            self.monitor_kwargs.setdefault("override_existing", False)
+        return processed
+
+    def create_callbacks(self) -> None:
+        super().create_callbacks()
+        for i, callback in enumerate(self.callbacks):
+            if isinstance(callback, CheckpointCallback) and not isinstance(callback, AtomicCheckpointCallback):
+                self.callbacks[i] = AtomicCheckpointCallback(
+                    callback.save_freq, callback.save_path, callback.name_prefix, verbose=callback.verbose
+                )
+            if isinstance(callback, EvalCallback) and self.trained_agent:
+                _restore_evaluations(callback, os.path.join(self.save_path, "evaluations.npz"))
+        self.callbacks.append(TensorBoardLayoutCallback())
+
+    def _load_pretrained_agent(self, hyperparams: dict[str, Any], env: VecEnv) -> BaseAlgorithm:
+        model = super()._load_pretrained_agent(hyperparams, env)
+        buffer = replay_buffer_of(self.trained_agent)
+        if buffer is None:
+            print(f"Warning: no replay buffer beside {self.trained_agent}: resuming with an empty buffer")
+        elif buffer.name != "replay_buffer.pkl":  # rl_zoo3 loaded replay_buffer.pkl itself
+            print(f"Loading replay buffer {buffer}")
+            model.load_replay_buffer(buffer)  # type: ignore[attr-defined]
+        return model
+
+    def learn(self, model: BaseAlgorithm) -> None:
+        kwargs: dict[str, Any] = {"tb_log_name": self.tb_log_name, "reset_num_timesteps": not self.trained_agent}
+        if self.log_interval > -1:
+            kwargs["log_interval"] = self.log_interval
+        elif self.log_interval < -1:
+            kwargs["log_interval"] = None
+        if self.callbacks:
+            kwargs["callback"] = self.callbacks
+        remaining = self.n_timesteps - (model.num_timesteps if self.trained_agent else 0)
+        if self.trained_agent:
+            # the envs of this process start fresh episodes: the checkpoint's last observation is not theirs
+            model._last_obs = None
+        try:
+            if remaining > 0:
+                model.learn(remaining, **kwargs)
+        except KeyboardInterrupt:  # the final model is still saved, as rl_zoo3 does
+            pass
+        finally:
+            if self.callbacks:
+                self.callbacks[0].on_training_end()
+            with contextlib.suppress(EOFError):
+                model.env.close()  # type: ignore[union-attr]
+
+
+def _restore_evaluations(callback: EvalCallback, path: str) -> None:
+    """Continue an earlier run's ``evaluations.npz`` instead of overwriting it."""
+    if not os.path.isfile(path):
+        return
+    with np.load(path) as data:
+        episodes = data["results"].shape[1]
+        if episodes != callback.n_eval_episodes:
+            raise ValueError(
+                f"--eval-episodes {callback.n_eval_episodes} does not match the {episodes} of the run being resumed ({path})"
+            )
+        callback.evaluations_timesteps = list(data["timesteps"])
+        callback.evaluations_results = [list(r) for r in data["results"]]
+        callback.evaluations_length = [list(r) for r in data["ep_lengths"]]
+    if callback.evaluations_results:
+        callback.best_mean_reward = float(max(np.mean(r) for r in callback.evaluations_results))

@@ -1,0 +1,166 @@
+"""The real command line, in subprocesses: train, evaluations, TensorBoard dashboard, resume, enjoy, errors."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch as th
+from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+from sb3_omnet import OMNetSAC
+from sb3_omnet.common.checkpoints import AtomicCheckpointCallback, atomic_write
+from sb3_omnet.common.tensorboard import LAYOUT
+
+TINY = [
+    "-params",
+    "learning_starts:100",
+    "gradient_steps:2",
+    "policy_delay:2",
+    "batch_size:32",
+    "policy_kwargs:dict(net_arch=[16, 16])",
+]
+
+
+def cli(*args, cwd, check=True):
+    result = subprocess.run(
+        [sys.executable, "-m", "sb3_omnet", *args], cwd=cwd, capture_output=True, text=True, timeout=600,
+        env={**os.environ, "PYTHONWARNINGS": "ignore"},
+    )  # fmt: skip
+    if check and result.returncode != 0:
+        raise AssertionError(f"exit {result.returncode}\n{result.stdout[-3000:]}\n{result.stderr[-3000:]}")
+    return result
+
+
+def train_args(n, *extra):
+    return ["train", "--algo", "omnet", "--env", "Pendulum-v1", "-n", str(n), "--seed", "0", "-tb", "runs", "--eval-freq",
+            "100", "--eval-episodes", "1", "--save-freq", "200", "--log-interval", "1", *TINY, *extra]  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("cli")
+    cli(*train_args(400), cwd=folder)
+    return folder
+
+
+def test_train_writes_model_evaluations_checkpoints_and_tensorboard(trained):
+    run = trained / "logs" / "omnet" / "Pendulum-v1_1"
+    model = OMNetSAC.load(run / "Pendulum-v1.zip")
+    assert model.num_timesteps == 400 and model.critic.n_members == 5
+    evaluations = np.load(run / "evaluations.npz")
+    assert list(evaluations["timesteps"]) == [100, 200, 300, 400] and evaluations["results"].shape == (4, 1)
+    assert (run / "rl_model_200_steps.zip").is_file() and (run / "rl_model_400_steps.zip").is_file()
+    buffers = sorted(p.name for p in run.glob("rl_model_replay_buffer_*"))
+    assert buffers == ["rl_model_replay_buffer_400_steps.pkl"]  # only the newest buffer is kept
+    assert not list(run.glob("*.tmp"))
+
+    (events,) = (trained / "runs" / "Pendulum-v1").glob("omnet_Pendulum-v1_1_1/events.out.tfevents.*")
+    accumulator = EventAccumulator(str(events))
+    accumulator.Reload()
+    tags = set(accumulator.Tags()["scalars"])
+    for tag in (
+        "rollout/ep_rew_mean",
+        "eval/mean_reward",
+        "train/critic_loss",
+        "train/actor_loss",
+        "train/ent_coef",
+        "train/q_std",
+        "time/grad_steps_per_sec",
+        "subnets/critic_updates_0",
+        "subnets/rollout_episodes_0",
+    ):
+        assert tag in tags, tag  # fmt: skip
+    # the custom-scalars layout, as TensorBoard's plugin reads it back
+    from tensorboard.plugins.custom_scalar import layout_pb2, metadata
+
+    (layout_event,) = [t for t in accumulator.Tags()["tensors"] if t == metadata.CONFIG_SUMMARY_TAG]
+    layout = layout_pb2.Layout()
+    layout.ParseFromString(accumulator.Tensors(layout_event)[0].tensor_proto.string_val[0])
+    assert [c.title for c in layout.category] == list(LAYOUT)
+    charts = {chart.title: list(chart.multiline.tag) for c in layout.category for chart in c.chart}
+    assert charts["critic subnet updates"] == [r"subnets/critic_updates_\d+"]
+
+
+def test_enjoy_loads_the_trained_agent(trained):
+    result = cli("enjoy", "--algo", "omnet", "--env", "Pendulum-v1", "-f", "logs", "--exp-id", "1", "-n", "20", "--no-render",
+                 cwd=trained)  # fmt: skip
+    assert "Loading" in result.stdout
+
+
+def test_resume_continues_counters_curves_and_evaluations(tmp_path):
+    cli(*train_args(200), cwd=tmp_path)
+    run = tmp_path / "logs" / "omnet" / "Pendulum-v1_1"
+    result = cli(*train_args(400, "--resume", str(run / "rl_model_200_steps.zip")), cwd=tmp_path)
+    assert "rl_model_replay_buffer_200_steps.pkl" in result.stdout
+    model = OMNetSAC.load(run / "Pendulum-v1.zip")
+    assert model.num_timesteps == 400 and model._n_updates == (400 - 100) * 2
+    assert list(np.load(run / "evaluations.npz")["timesteps"]) == [100, 200, 300, 400]
+    assert [p.name for p in (tmp_path / "logs" / "omnet").iterdir()] == ["Pendulum-v1_1"]  # resumed in place
+    (events_dir,) = (tmp_path / "runs" / "Pendulum-v1").iterdir()  # the same TensorBoard run continues
+    steps = []
+    for events in events_dir.glob("events.out.tfevents.*"):
+        accumulator = EventAccumulator(str(events))
+        accumulator.Reload()
+        steps += [e.step for e in accumulator.Scalars("eval/mean_reward")]
+    assert sorted(steps) == [100, 200, 300, 400]
+
+
+@pytest.mark.parametrize(
+    "args,message",
+    [
+        (["train", "--algo", "nope", "--env", "Pendulum-v1"], "unknown algorithm 'nope' (allowed: omnet, sac, sac20"),
+        (["train", "--algo", "omnet", "--env", "Pendulm-v1"], "unknown environment 'Pendulm-v1'"),
+        (["train", "--algo", "omnet", "--env", "Pendulum-v1", "-params", "bogus:1"], "hyperparameter 'bogus' is not accepted"),
+        (["train", "--algo", "redq", "--env", "Pendulum-v1", "-params", "tau:2.0"], "tau=2.0 is not allowed"),
+        (["train", "--algo", "omnet", "--env", "Pendulum-v1", "--resume", "missing.zip"], "not a checkpoint .zip file"),
+        (["train", "--algo", "omnet", "--env", "Pendulum-v1", "-conf", "bad.yml"], "malformed hyperparameter file bad.yml"),
+        (["enjoy", "--algo", "nope", "--env", "Pendulum-v1"], "unknown algorithm 'nope'"),
+        (["frobnicate"], "unknown command"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_code_2(tmp_path, args, message):
+    (tmp_path / "bad.yml").write_text("Pendulum-v1:\n  policy: [unclosed\n")
+    result = cli(*args, cwd=tmp_path, check=False)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0] and "Traceback" not in result.stderr + result.stdout
+
+
+def test_optuna_tuning_samples_omnet_parameters(tmp_path):
+    result = cli("train", "--algo", "omnet", "--env", "Pendulum-v1", "-n", "200", "-optimize", "--n-trials", "2",
+                 "--sampler", "random", "--pruner", "none", "--n-evaluations", "1", "--eval-episodes", "1",
+                 "--no-optim-plots", *TINY[:-1], cwd=tmp_path)  # fmt: skip
+    report = "\n".join(p.read_text() for p in (tmp_path / "logs" / "omnet").glob("report_*.csv"))
+    assert "params_sparsity" in report and "params_n_subnets" in report, result.stdout[-2000:]
+
+
+def test_atomic_write_keeps_the_previous_file_when_a_write_fails(tmp_path):
+    target = tmp_path / "model.zip"
+    target.write_bytes(b"good")
+
+    def broken(path):
+        Path(path).write_bytes(b"half")
+        raise OSError("disk full")
+
+    with pytest.raises(OSError):
+        atomic_write(broken, target)
+    assert target.read_bytes() == b"good"
+
+
+def test_checkpoint_holds_masks_optimizer_state_and_buffer(tmp_path):
+    model = OMNetSAC("OMNetSACPolicy", "Pendulum-v1", learning_starts=50, gradient_steps=2, batch_size=16,
+                     policy_kwargs=dict(net_arch=[16]), seed=0)  # fmt: skip
+    callback = AtomicCheckpointCallback(save_freq=100, save_path=str(tmp_path))
+    model.learn(100, callback=callback)
+    loaded = OMNetSAC.load(tmp_path / "rl_model_100_steps.zip")
+    loaded.load_replay_buffer(tmp_path / "rl_model_replay_buffer_100_steps.pkl")
+    assert loaded.replay_buffer.size() == 100
+    for key, value in model.policy.state_dict().items():
+        assert th.equal(loaded.policy.state_dict()[key], value)
+    saved_state = loaded.critic.optimizer.state_dict()["state"]
+    assert saved_state and all(
+        th.equal(saved_state[k]["exp_avg"], v["exp_avg"]) for k, v in model.critic.optimizer.state_dict()["state"].items()
+    )

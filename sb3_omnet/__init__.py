@@ -8,6 +8,7 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from sb3_omnet.common.callbacks import SubnetEpisodeCallback
 from sb3_omnet.common.ensemble_sac import EnsembleSAC
 from sb3_omnet.droq import DroQ, SinDroQ
+from sb3_omnet.envs import PointMaze2D
 from sb3_omnet.omnet import OMNetSAC, OMNetSACPolicy
 from sb3_omnet.redq import REDQ
 from sb3_omnet.sac20 import SAC20, SinSAC
@@ -41,6 +42,7 @@ __all__ = [
     "EnsembleSAC",
     "OMNetSAC",
     "OMNetSACPolicy",
+    "PointMaze2D",
     "SRSinSAC",
     "SinDroQ",
     "SinSAC",

@@ -1,7 +1,9 @@
 """Checkpoints that a crash cannot corrupt: model, masks, optimizer states and replay buffer, written atomically."""
 
+import json
 import os
 import re
+import zipfile
 from collections.abc import Callable
 from pathlib import Path
 
@@ -27,6 +29,45 @@ def atomic_write(write: Callable[[str], None], path: str | Path) -> None:
         os.fsync(directory)
     finally:
         os.close(directory)
+
+
+class CheckpointError(ValueError):
+    """A model or replay-buffer file that cannot be loaded: truncated, corrupt, or saved by another algorithm."""
+
+
+def check_model_file(path: str | Path, required_keys: tuple[str, ...] = ()) -> None:
+    """
+    Raise :class:`CheckpointError`, naming the file and what is wrong, unless ``path`` is a complete SB3 model zip
+    whose saved attributes include ``required_keys``.
+
+    :param path: a model file (``.zip`` may be left out, as SB3 allows)
+    :param required_keys: attributes the algorithm that loads it must find (e.g. ``policy_delay``)
+    """
+    path = Path(path)
+    if not path.exists() and path.with_suffix(".zip").exists():
+        path = path.with_suffix(".zip")
+    if not path.is_file():
+        raise CheckpointError(f"{path}: no such model file")
+    if not zipfile.is_zipfile(path):
+        raise CheckpointError(f"{path}: not a model checkpoint (not a zip archive: truncated or another kind of file)")
+    try:
+        with zipfile.ZipFile(path) as archive:
+            broken = archive.testzip()
+            if broken is not None:
+                raise CheckpointError(f"{path}: corrupt checkpoint (member {broken!r} fails its CRC check)")
+            names = set(archive.namelist())
+            missing = {"data", "policy.pth"} - names
+            if missing:
+                raise CheckpointError(f"{path}: incomplete checkpoint (missing {', '.join(sorted(missing))})")
+            data = json.loads(archive.read("data"))
+    except (zipfile.BadZipFile, json.JSONDecodeError, OSError, EOFError) as error:
+        raise CheckpointError(f"{path}: corrupt checkpoint ({error})") from None
+    absent = [key for key in required_keys if key not in data]
+    if absent:
+        module = data.get("policy_class", {}).get("__module__", "unknown")
+        raise CheckpointError(
+            f"{path}: saved by another algorithm (its policy comes from {module}; it has no {', '.join(absent)})"
+        )
 
 
 _CHECKPOINT = re.compile(r"^(?P<prefix>.+)_(?P<steps>\d+)_steps\.zip$")

@@ -13,7 +13,11 @@ ONE network) and in three rules applied to it at every gradient step:
 The whole update step reads top to bottom in :meth:`EnsembleSAC.train`.
 """
 
+import io
+import pathlib
+import pickle
 import time
+import zipfile
 from typing import Any, ClassVar, Literal, NamedTuple
 
 import numpy as np
@@ -26,6 +30,7 @@ from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
+from sb3_omnet.common.checkpoints import CheckpointError, check_model_file
 from sb3_omnet.common.optim import polyak_update_, subnet_step
 from sb3_omnet.common.policies import EnsembleActor, EnsembleCritic, EnsembleSACPolicy
 
@@ -205,6 +210,35 @@ class EnsembleSAC(SAC):
         self._source_params: list[th.Tensor] = list(self.critic.parameters())
         self.critic_update_counts = th.zeros(n_members, dtype=th.long, device=self.device)
         self.actor_update_counts = th.zeros(self.actor.n_subnets, dtype=th.long, device=self.device)
+
+    @classmethod
+    def load(
+        cls,
+        path: str | pathlib.Path | io.BufferedIOBase,
+        env: GymEnv | None = None,
+        device: th.device | str = "auto",
+        custom_objects: dict[str, Any] | None = None,
+        print_system_info: bool = False,
+        force_reset: bool = True,
+        **kwargs: Any,
+    ) -> "EnsembleSAC":
+        """SB3's ``load``, with a :class:`~sb3_omnet.common.checkpoints.CheckpointError` naming the file and the
+        problem for a truncated, corrupt or foreign file, instead of a zip or pickle traceback."""
+        if isinstance(path, (str, pathlib.Path)):
+            check_model_file(path, required_keys=("policy_delay", "n_target_critics"))
+        try:
+            return super().load(path, env, device, custom_objects, print_system_info, force_reset, **kwargs)
+        except (zipfile.BadZipFile, EOFError, pickle.UnpicklingError, RuntimeError, KeyError) as error:
+            raise CheckpointError(f"{path}: cannot be loaded ({type(error).__name__}: {error})") from error
+
+    def load_replay_buffer(self, path: str | pathlib.Path | io.BufferedIOBase, truncate_last_traj: bool = True) -> None:
+        """SB3's ``load_replay_buffer``, with a :class:`~sb3_omnet.common.checkpoints.CheckpointError` for a bad file."""
+        try:
+            super().load_replay_buffer(path, truncate_last_traj)
+        except (EOFError, pickle.UnpicklingError, AttributeError, ValueError, OSError, AssertionError) as error:
+            raise CheckpointError(f"{path}: not a readable replay buffer ({type(error).__name__}: {error})") from error
+        if not isinstance(self.replay_buffer, ReplayBuffer):
+            raise CheckpointError(f"{path}: holds a {type(self.replay_buffer).__name__}, not a replay buffer")
 
     def _excluded_save_params(self) -> list[str]:
         return [*super()._excluded_save_params(), "_target_params", "_source_params"]

@@ -91,6 +91,7 @@ def _preparse(command: str, argv: Sequence[str]) -> argparse.Namespace:
 
 
 def _run_zoo(command: str, argv: list[str], entry: Callable[[], object]) -> None:
+    from sb3_omnet.common.ensemble_sac import NonFiniteError
     from sb3_omnet.zoo import UsageError, register
 
     register()
@@ -100,6 +101,9 @@ def _run_zoo(command: str, argv: list[str], entry: Callable[[], object]) -> None
         entry()
     except UsageError as error:
         _fail(command, str(error).splitlines()[0] if str(error) else type(error.__cause__).__name__)
+    except NonFiniteError as error:  # the model and replay buffer were saved; say where, without a traceback
+        print(f"sb3-omnet {command}: error: {error}", file=sys.stderr)
+        raise SystemExit(1) from None
     finally:
         sys.argv = saved
 

@@ -83,3 +83,55 @@ def test_broken_replay_buffer_file(saved, tmp_path):
         model.load_replay_buffer(tmp_path / "cut.pkl")
     model.load_replay_buffer(saved / "buffer.pkl")
     assert model.replay_buffer.size() == 80
+
+
+class NaNAfter(gym.Wrapper):
+    """Returns NaN observations from env step ``after`` on."""
+
+    def __init__(self, env, after):
+        super().__init__(env)
+        self.after, self.count = after, 0
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        self.count += 1
+        return (obs * np.nan if self.count >= self.after else obs), reward, terminated, truncated, info
+
+
+def _poison_one_reward(model):
+    model.replay_buffer.rewards[5, 0] = np.nan  # one corrupt transition: every minibatch holding it has a NaN loss
+
+
+def test_nonfinite_loss_stops_with_a_named_error_after_saving(tmp_path):
+    from stable_baselines3.common.logger import configure
+
+    from sb3_omnet.common.ensemble_sac import NonFiniteError
+
+    model = OMNetSAC("MlpPolicy", "Pendulum-v1", seed=0, **{**SMALL, "batch_size": 64})
+    model.set_logger(configure(str(tmp_path), ["csv"]))
+    model.learn(70)
+    _poison_one_reward(model)
+    with pytest.raises(NonFiniteError, match=r"OMNetSAC: the critic loss became nan at env step \d+") as caught:
+        model.learn(200, reset_num_timesteps=False)
+    saved_model = list(tmp_path.glob("nonfinite_model_*_steps.zip"))
+    saved_buffer = list(tmp_path.glob("nonfinite_replay_buffer_*_steps.pkl"))
+    assert len(saved_model) == 1 and len(saved_buffer) == 1 and str(saved_model[0]) in str(caught.value)
+    reloaded = OMNetSAC.load(saved_model[0])
+    reloaded.load_replay_buffer(saved_buffer[0])
+    assert reloaded.replay_buffer.size() == model.replay_buffer.size()
+
+
+def test_skip_mode_drops_nonfinite_updates_and_keeps_parameters_finite():
+    model = OMNetSAC("MlpPolicy", "Pendulum-v1", seed=0, on_nonfinite="skip", **{**SMALL, "batch_size": 64})
+    model.learn(70)
+    _poison_one_reward(model)
+    model.learn(200, reset_num_timesteps=False)
+    assert model.skipped_updates > 0
+    assert all(th.isfinite(p).all() for p in model.policy.parameters())
+
+
+def test_check_env_nan_flags_a_nan_observation():
+    env = NaNAfter(gym.make("Pendulum-v1"), after=30)
+    model = OMNetSAC("MlpPolicy", env, check_env_nan=True, seed=0, **SMALL)
+    with pytest.raises(ValueError, match="nan"):
+        model.learn(60)

@@ -29,8 +29,9 @@ from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
+from stable_baselines3.common.vec_env import VecCheckNan
 
-from sb3_omnet.common.checkpoints import CheckpointError, check_model_file
+from sb3_omnet.common.checkpoints import CheckpointError, atomic_write, check_model_file
 from sb3_omnet.common.optim import polyak_update_, subnet_step
 from sb3_omnet.common.policies import EnsembleActor, EnsembleCritic, EnsembleSACPolicy
 
@@ -93,6 +94,12 @@ class EnsembleSAC(SAC):
     :param actor_q_reduction: how the actor loss combines the Q of ALL members: ``"mean"`` or ``"min"``
     :param masked_updates: for masked (subnet) networks, restrict each optimizer step to the trained
         subnet's weights and their optimizer moments (see :func:`sb3_omnet.common.optim.subnet_step`)
+    :param on_nonfinite: a non-finite loss (NaN or inf, e.g. from diverging Q values): ``"raise"`` saves the model
+        and replay buffer to ``nonfinite_*`` files and stops with :class:`NonFiniteError` (checked once per env
+        step, at no extra cost); ``"skip"`` drops such a gradient step instead (checked every gradient step, which
+        costs one device synchronisation each)
+    :param check_env_nan: wrap the env in SB3's ``VecCheckNan``, which raises on a NaN or inf observation,
+        reward or action
     :param action_noise: optional exploration noise added to the actions
     :param replay_buffer_class: replay buffer class (SB3's ``ReplayBuffer`` by default)
     :param replay_buffer_kwargs: its keyword arguments
@@ -135,6 +142,8 @@ class EnsembleSAC(SAC):
         n_target_critics: int | None = 2,
         actor_q_reduction: ActorQReduction = "mean",
         masked_updates: bool = True,
+        on_nonfinite: Literal["raise", "skip"] = "raise",
+        check_env_nan: bool = False,
         action_noise: ActionNoise | None = None,
         replay_buffer_class: type[ReplayBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
@@ -188,6 +197,10 @@ class EnsembleSAC(SAC):
         self.n_target_critics = n_target_critics
         self.actor_q_reduction = actor_q_reduction
         self.masked_updates = masked_updates
+        self.on_nonfinite = on_nonfinite
+        self.check_env_nan = check_env_nan
+        if check_env_nan and self.env is not None:
+            self.env = VecCheckNan(self.env, raise_exception=True)
         if _init_setup_model:
             self._setup_model()
 
@@ -209,6 +222,7 @@ class EnsembleSAC(SAC):
         self._target_params: list[th.Tensor] = list(self.critic_target.parameters())
         self._source_params: list[th.Tensor] = list(self.critic.parameters())
         self.critic_update_counts = th.zeros(n_members, dtype=th.long, device=self.device)
+        self.skipped_updates = 0
         self.actor_update_counts = th.zeros(self.actor.n_subnets, dtype=th.long, device=self.device)
 
     @classmethod
@@ -335,6 +349,9 @@ class EnsembleSAC(SAC):
             updated = None if draws.updated is None else draws.updated[step]
             current_q = self.critic.all_q_values(obs, actions, updated)
             critic_loss = (current_q - target_q).pow(2).mean(dim=(1, 2)).sum()
+            if self.on_nonfinite == "skip" and not bool(th.isfinite(critic_loss)):  # opt-in: one sync per step
+                self.skipped_updates += 1
+                continue
             self.critic.optimizer.zero_grad(set_to_none=True)
             critic_loss.backward()
             critic_losses.append(critic_loss.detach())
@@ -370,6 +387,21 @@ class EnsembleSAC(SAC):
             optimizers.append(self.ent_coef_optimizer)
         for optimizer in optimizers:
             optimizer.state.clear()
+
+    def _stop_on_nonfinite(self, quantity: str, value: float) -> None:
+        """Save the model and the replay buffer (atomically), then raise :class:`NonFiniteError` naming what failed."""
+        folder = pathlib.Path(self.logger.get_dir() or ".")
+        folder.mkdir(parents=True, exist_ok=True)
+        model_path = folder / f"nonfinite_model_{self.num_timesteps}_steps.zip"
+        buffer_path = folder / f"nonfinite_replay_buffer_{self.num_timesteps}_steps.pkl"
+        atomic_write(self.save_replay_buffer, buffer_path)
+        atomic_write(self.save, model_path)
+        raise NonFiniteError(
+            f"{type(self).__name__}: the {quantity} became {value} at env step {self.num_timesteps} "
+            f"(within the gradient steps up to {self._n_updates}); model saved to "
+            f"{model_path}, replay buffer to {buffer_path}. Resume from your last checkpoint with that buffer, or "
+            "pass on_nonfinite='skip' to drop such updates"
+        )
 
     def _ent_coef(self) -> th.Tensor:
         if self.log_ent_coef is not None:
@@ -415,13 +447,28 @@ class EnsembleSAC(SAC):
             chosen = draws.actor.flatten()[actor_done]
             self.actor_update_counts.index_add_(0, chosen, th.ones_like(chosen))
 
+    def set_env(self, env: GymEnv, force_reset: bool = True) -> None:
+        super().set_env(env, force_reset)
+        if self.check_env_nan:
+            self.env = VecCheckNan(self.env, raise_exception=True)  # type: ignore[arg-type]
+
     def _log_train(self, critic_losses: list[th.Tensor], actor_stats: list[th.Tensor]) -> None:
-        """Log the env step's statistics with ONE device-to-host copy."""
-        parts = [th.stack(critic_losses).mean().view(1), self._ent_coef().view(1).float()]
+        """Log the env step's statistics with ONE device-to-host copy, and stop on a non-finite loss."""
+        nan = th.full((1,), float("nan"), device=self.device)
+        parts = [th.stack(critic_losses).mean().view(1) if critic_losses else nan, self._ent_coef().view(1).float()]
         if actor_stats:
             parts.append(th.stack(actor_stats).mean(dim=0))
         parts += [self.critic_update_counts.float(), self.actor_update_counts.float()]
         values = th.cat(parts).cpu().tolist()
+        if self.on_nonfinite == "raise":
+            named = [("critic loss", values[0]), ("entropy coefficient", values[1])]
+            if actor_stats:
+                named.append(("actor loss", values[2]))
+            for quantity, value in named:
+                if not np.isfinite(value):
+                    self._stop_on_nonfinite(quantity, value)
+        if self.skipped_updates:
+            self.logger.record("train/skipped_updates", self.skipped_updates)
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
         self.logger.record("train/critic_loss", values[0])
         self.logger.record("train/ent_coef", values[1])
@@ -440,6 +487,10 @@ class EnsembleSAC(SAC):
         if self.actor.has_subnets:
             for k, count in enumerate(values[offset + n_critic :]):
                 self.logger.record(f"subnets/actor_updates_{k}", count)
+
+
+class NonFiniteError(RuntimeError):
+    """Training produced a NaN or infinite loss; the model and replay buffer were saved first."""
 
 
 def check_algorithm_args(args: dict[str, Any]) -> None:
@@ -464,6 +515,8 @@ def check_algorithm_args(args: dict[str, Any]) -> None:
     reduction = args["actor_q_reduction"]
     _check(reduction in ("mean", "min"), "actor_q_reduction", reduction, "use 'mean' or 'min'")
     _check(isinstance(args["masked_updates"], bool), "masked_updates", args["masked_updates"], "use True or False")
+    _check(args["on_nonfinite"] in ("raise", "skip"), "on_nonfinite", args["on_nonfinite"], "use 'raise' or 'skip'")
+    _check(isinstance(args["check_env_nan"], bool), "check_env_nan", args["check_env_nan"], "use True or False")
     ent = args["ent_coef"]
     _check(_valid_ent_coef(ent), "ent_coef", ent, "use 'auto', 'auto_<initial value > 0>' or a number >= 0")
     policy_kwargs = args["policy_kwargs"]

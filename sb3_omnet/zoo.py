@@ -20,6 +20,7 @@ from stable_baselines3.common.vec_env import VecEnv
 
 from sb3_omnet import ALGORITHMS
 from sb3_omnet.common.checkpoints import AtomicCheckpointCallback, replay_buffer_of
+from sb3_omnet.common.ensemble_sac import EnsembleSAC
 from sb3_omnet.common.tensorboard import TensorBoardLayoutCallback
 from sb3_omnet.presets import ZOO_KEYS
 
@@ -164,9 +165,12 @@ class OMNetExperimentManager(ExperimentManager):
         if self.callbacks:
             kwargs["callback"] = self.callbacks
         remaining = self.n_timesteps - (model.num_timesteps if self.trained_agent else 0)
-        if self.trained_agent:
-            # the envs of this process start fresh episodes: the checkpoint's last observation is not theirs
-            model._last_obs = None
+        if self.trained_agent and isinstance(model, EnsembleSAC):
+            exact = model.resume_episodes()
+            print(f"Resuming at step {model.num_timesteps}: " + ("exactly, at an episode boundary" if exact else
+                  "the interrupted episodes restart (the checkpoint was not at an episode boundary)"))  # fmt: skip
+        elif self.trained_agent:
+            model._last_obs = None  # the envs of this process start fresh episodes
         try:
             if remaining > 0:
                 model.learn(remaining, **kwargs)

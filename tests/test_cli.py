@@ -164,3 +164,22 @@ def test_checkpoint_holds_masks_optimizer_state_and_buffer(tmp_path):
     assert saved_state and all(
         th.equal(saved_state[k]["exp_avg"], v["exp_avg"]) for k, v in model.critic.optimizer.state_dict()["state"].items()
     )
+
+
+def _final_state(folder):
+    return OMNetSAC.load(folder / "logs" / "omnet" / "Pendulum-v1_1" / "Pendulum-v1.zip").policy.state_dict()
+
+
+def test_resume_at_an_episode_boundary_ends_exactly_like_the_uninterrupted_run(tmp_path):
+    # Pendulum's episodes last 200 steps: the checkpoint at 200 is at an episode boundary
+    args = ["--eval-freq", "-1"]
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    cli(*train_args(400, *args), cwd=tmp_path / "a")
+    cli(*train_args(200, *args), cwd=tmp_path / "b")
+    checkpoint = tmp_path / "b" / "logs" / "omnet" / "Pendulum-v1_1" / "rl_model_200_steps.zip"
+    result = cli(*train_args(400, *args, "--resume", str(checkpoint)), cwd=tmp_path / "b")
+    assert "exactly, at an episode boundary" in result.stdout
+    uninterrupted, resumed = _final_state(tmp_path / "a"), _final_state(tmp_path / "b")
+    for key in uninterrupted:
+        assert th.equal(uninterrupted[key], resumed[key]), key

@@ -7,7 +7,10 @@ import zipfile
 from collections.abc import Callable
 from pathlib import Path
 
+import numpy as np
 from stable_baselines3.common.callbacks import CheckpointCallback
+
+from sb3_omnet.common.rng import capture_rng_states, env_rng_states
 
 
 def atomic_write(write: Callable[[str], None], path: str | Path) -> None:
@@ -95,7 +98,10 @@ class AtomicCheckpointCallback(CheckpointCallback):
 
     A checkpoint due at env step N is written when step N is complete: its transition stored and its gradient
     steps done (at the start of the next rollout, or at the end of training). SB3's callback saves inside step N,
-    before either, so resuming from it would lose that transition and its updates.
+    before either, so resuming from it would lose that transition and its updates. Checkpoints fall on multiples
+    of ``save_freq * n_envs`` env steps, counted from the model's step counter, so a resumed run keeps the grid.
+    Each checkpoint also holds the random-generator states (global, action space, and the sub-envs' as they were
+    before the last step), with which a run resumed at an episode boundary continues exactly.
 
     :param save_freq: save every ``save_freq`` calls (env steps per env)
     :param save_path: folder of the checkpoints
@@ -119,15 +125,23 @@ class AtomicCheckpointCallback(CheckpointCallback):
         super().__init__(save_freq, save_path, name_prefix, save_replay_buffer, save_vecnormalize, verbose)
         self.keep_replay_buffers = keep_replay_buffers
         self._due = False
+        self._env_states_before_step: list[dict] | None = None
+
+    def _init_callback(self) -> None:
+        super()._init_callback()
+        self._interval = self.save_freq * self.training_env.num_envs
+        self._next_save = (self.model.num_timesteps // self._interval + 1) * self._interval
 
     def _on_step(self) -> bool:
-        if self.n_calls % self.save_freq == 0:
+        if self.num_timesteps >= self._next_save:
             self._due = True
+            self._next_save += self._interval
         return True
 
     def _on_rollout_start(self) -> None:
         if self._due:
             self.save_checkpoint()
+        self._env_states_before_step = env_rng_states(self.training_env)
 
     def _on_training_end(self) -> None:
         if self._due:
@@ -144,7 +158,13 @@ class AtomicCheckpointCallback(CheckpointCallback):
         if self.save_vecnormalize and vec_normalize is not None:
             atomic_write(vec_normalize.save, self._checkpoint_path("vecnormalize_", extension="pkl"))
         model_path = self._checkpoint_path(extension="zip")
+        self.model._resume_state = {  # type: ignore[attr-defined]
+            "rng": capture_rng_states(self.model.action_space),
+            "envs_before_last_step": self._env_states_before_step,
+            "episode_boundary": bool(np.all(self.model._last_episode_starts)),
+        }
         atomic_write(self.model.save, model_path)
+        self.model._resume_state = None  # type: ignore[attr-defined]
         if self.verbose >= 2:
             print(f"Saving checkpoint to {model_path}")
         return model_path

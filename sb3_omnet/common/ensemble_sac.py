@@ -34,6 +34,7 @@ from stable_baselines3.common.vec_env import VecCheckNan
 from sb3_omnet.common.checkpoints import CheckpointError, atomic_write, check_model_file
 from sb3_omnet.common.optim import polyak_update_, subnet_step
 from sb3_omnet.common.policies import EnsembleActor, EnsembleCritic, EnsembleSACPolicy
+from sb3_omnet.common.rng import restart_episodes, restore_rng_states
 
 ActorQReduction = Literal["mean", "min"]
 
@@ -199,6 +200,7 @@ class EnsembleSAC(SAC):
         self.masked_updates = masked_updates
         self.on_nonfinite = on_nonfinite
         self.check_env_nan = check_env_nan
+        self._resume_state: dict[str, Any] | None = None  # set by checkpoints, read by resume_episodes
         if check_env_nan and self.env is not None:
             self.env = VecCheckNan(self.env, raise_exception=True)
         if _init_setup_model:
@@ -387,6 +389,24 @@ class EnsembleSAC(SAC):
             optimizers.append(self.ent_coef_optimizer)
         for optimizer in optimizers:
             optimizer.state.clear()
+
+    def resume_episodes(self) -> bool:
+        """
+        Prepare to continue a run loaded from a checkpoint: the envs start new episodes and every random generator
+        is set back to its state at the checkpoint. At an episode boundary, the sub-envs' generators are first set
+        to their state before the last step, so the new episodes start as they did in the original run, and
+        training continues exactly as the uninterrupted run (CPU, ``DummyVecEnv``, ``train_freq=1``).
+
+        :return: whether the continuation is exact (the checkpoint was at an episode boundary)
+        """
+        state, self._resume_state = self._resume_state, None
+        exact = state is not None and state["episode_boundary"] and state["envs_before_last_step"] is not None
+        assert self.env is not None
+        self._last_obs = restart_episodes(self.env, state["envs_before_last_step"] if exact else None)  # type: ignore[index]
+        self._last_episode_starts = np.ones((self.env.num_envs,), dtype=bool)
+        if state is not None:
+            restore_rng_states(state["rng"], self.action_space)
+        return exact
 
     def _stop_on_nonfinite(self, quantity: str, value: float) -> None:
         """Save the model and the replay buffer (atomically), then raise :class:`NonFiniteError` naming what failed."""

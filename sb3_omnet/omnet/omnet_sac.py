@@ -111,6 +111,16 @@ class OMNetSAC(EnsembleSAC):
             callbacks.insert(0, SubnetEpisodeCallback())
         return super()._init_callback(callbacks, progress_bar)
 
+    def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
+        state_dicts, variables = super()._get_torch_save_params()
+        return state_dicts, [*variables, "actor.subnet"]  # the rollout subnet of each env
+
+    def resume_episodes(self) -> bool:
+        exact = super().resume_episodes()
+        if not exact:  # new episodes get new subnets; at an episode boundary the saved ones are the right ones
+            self._draw_rollout_subnets()
+        return exact
+
     def _sample_action(
         self, learning_starts: int, action_noise: ActionNoise | None = None, n_envs: int = 1
     ) -> tuple[np.ndarray, np.ndarray]:

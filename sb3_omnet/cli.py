@@ -22,6 +22,7 @@ import gymnasium as gym
 import yaml
 
 import sb3_omnet  # registers this package's environments
+from sb3_omnet.common.checkpoints import latest_checkpoint
 from sb3_omnet.presets import HYPERPARAMS_DIR
 
 COMMANDS = ("train", "enjoy", "record-video")
@@ -111,6 +112,12 @@ def _run_zoo(command: str, argv: list[str], entry: Callable[[], object]) -> None
 def train(argv: list[str]) -> None:
     """``sb3-omnet train``: rl_zoo3's ``train`` with this package's algorithms and hyperparameter files."""
     argv = ["-i" if a == "--resume" else a for a in argv]
+    if "-i" in argv and argv.index("-i") + 1 < len(argv) and Path(argv[argv.index("-i") + 1]).is_dir():
+        folder = argv[argv.index("-i") + 1]  # a run folder: its newest complete checkpoint
+        newest = latest_checkpoint(folder)
+        if newest is None:
+            _fail("train", f"--resume {folder}: no complete checkpoint (model zip with its replay buffer) in that folder")
+        argv[argv.index("-i") + 1] = str(newest)
     args = _preparse("train", argv)
     if "--help" not in argv and "-h" not in argv:
         _check_common("train", args)

@@ -183,3 +183,32 @@ def test_resume_at_an_episode_boundary_ends_exactly_like_the_uninterrupted_run(t
     uninterrupted, resumed = _final_state(tmp_path / "a"), _final_state(tmp_path / "b")
     for key in uninterrupted:
         assert th.equal(uninterrupted[key], resumed[key]), key
+
+
+def test_a_run_killed_with_sigkill_resumes_from_its_last_complete_checkpoint(tmp_path):
+    import signal
+    import time
+
+    from sb3_omnet.common.checkpoints import check_model_file, latest_checkpoint
+
+    run = tmp_path / "logs" / "omnet" / "Pendulum-v1_1"
+    command = [sys.executable, "-m", "sb3_omnet", *train_args(100_000, "--eval-freq", "-1")]
+    command[command.index("--save-freq") + 1] = "10"  # a checkpoint every 10 steps: kills often land mid-write
+    process = subprocess.Popen(command, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.time() + 240
+        while len(list(run.glob("rl_model_*_steps.zip"))) < 16 and time.time() < deadline:  # past the warm-up
+            time.sleep(0.05)
+        time.sleep(np.random.default_rng().uniform(0, 0.5))
+        process.send_signal(signal.SIGKILL)
+        process.wait(timeout=30)
+    finally:
+        if process.poll() is None:
+            process.kill()
+    for path in run.glob("rl_model_*_steps.zip"):  # no half-written file stands under a checkpoint's name
+        check_model_file(path)
+    newest = latest_checkpoint(run)
+    assert newest is not None
+    steps = int(newest.name.split("_")[2])
+    cli(*train_args(steps + 30, "--eval-freq", "-1", "--resume", str(run)), cwd=tmp_path)
+    assert OMNetSAC.load(run / "Pendulum-v1.zip").num_timesteps == steps + 30

@@ -90,6 +90,28 @@ def replay_buffer_of(model_path: str | Path) -> Path | None:
     return next((c for c in candidates if c.is_file()), None)
 
 
+def latest_checkpoint(folder: str | Path, name_prefix: str = "rl_model") -> Path | None:
+    """
+    :param folder: a run folder
+    :param name_prefix: the checkpoints' file name prefix
+    :return: the newest complete checkpoint in it (a ``<prefix>_<N>_steps.zip`` that passes
+        :func:`check_model_file` and has its replay buffer), or ``None``
+    """
+    found = []
+    for path in Path(folder).glob(f"{name_prefix}_*_steps.zip"):
+        match = _CHECKPOINT.match(path.name)
+        if match and match["prefix"] == name_prefix:
+            found.append((int(match["steps"]), path))
+    for _, path in sorted(found, reverse=True):
+        try:
+            check_model_file(path)
+        except CheckpointError:
+            continue
+        if replay_buffer_of(path) is not None:
+            return path
+    return None
+
+
 class AtomicCheckpointCallback(CheckpointCallback):
     """
     SB3's ``CheckpointCallback`` (same file names), with every file written atomically, the replay buffer saved
@@ -153,7 +175,6 @@ class AtomicCheckpointCallback(CheckpointCallback):
         if self.save_replay_buffer and getattr(self.model, "replay_buffer", None) is not None:
             buffer_path = self._checkpoint_path("replay_buffer_", extension="pkl")
             atomic_write(self.model.save_replay_buffer, buffer_path)  # type: ignore[attr-defined]
-            self._drop_old_replay_buffers()
         vec_normalize = self.model.get_vec_normalize_env()
         if self.save_vecnormalize and vec_normalize is not None:
             atomic_write(vec_normalize.save, self._checkpoint_path("vecnormalize_", extension="pkl"))
@@ -165,6 +186,8 @@ class AtomicCheckpointCallback(CheckpointCallback):
         }
         atomic_write(self.model.save, model_path)
         self.model._resume_state = None  # type: ignore[attr-defined]
+        if self.save_replay_buffer:  # only now: until the new model exists, the previous one needs its buffer
+            self._drop_old_replay_buffers()
         if self.verbose >= 2:
             print(f"Saving checkpoint to {model_path}")
         return model_path

@@ -20,6 +20,7 @@ import time
 import zipfile
 from typing import Any, ClassVar, Literal, NamedTuple
 
+import gymnasium as gym
 import numpy as np
 import torch as th
 from gymnasium import spaces
@@ -162,7 +163,10 @@ class EnsembleSAC(SAC):
         _init_setup_model: bool = True,
     ) -> None:
         check_algorithm_args(locals())
-        # SAC.__init__ would assert on the action space; the space checks live in _setup_model (ValueError)
+        if isinstance(env, str):
+            env = gym.make(env)
+        if env is not None:  # SB3 would assert on some of these; say what is wrong with a ValueError instead
+            check_spaces(type(self).__name__, env.observation_space, env.action_space)
         OffPolicyAlgorithm.__init__(
             self,
             policy,
@@ -207,9 +211,7 @@ class EnsembleSAC(SAC):
             self._setup_model()
 
     def _setup_model(self) -> None:
-        for name, space in (("action_space", self.action_space), ("observation_space", self.observation_space)):
-            if not isinstance(space, spaces.Box):
-                raise ValueError(f"{name}={space} is not supported by {type(self).__name__}: it needs a gymnasium Box space")
+        check_spaces(type(self).__name__, self.observation_space, self.action_space)
         super()._setup_model()
         n_members = self.critic.n_members
         if self.required_n_critics is not None and n_members != self.required_n_critics:
@@ -507,6 +509,16 @@ class EnsembleSAC(SAC):
         if self.actor.has_subnets:
             for k, count in enumerate(values[offset + n_critic :]):
                 self.logger.record(f"subnets/actor_updates_{k}", count)
+
+
+def check_spaces(algorithm: str, observation_space: spaces.Space, action_space: spaces.Space) -> None:
+    """Raise ``ValueError`` naming the space an ensemble SAC algorithm cannot use, and what it needs."""
+    for name, space in (("action_space", action_space), ("observation_space", observation_space)):
+        if not isinstance(space, spaces.Box):
+            raise ValueError(f"{name}={space} is not supported by {algorithm}: it needs a gymnasium Box space")
+    assert isinstance(action_space, spaces.Box)
+    if not (np.all(np.isfinite(action_space.low)) and np.all(np.isfinite(action_space.high))):
+        raise ValueError(f"action_space={action_space} is not supported by {algorithm}: SAC needs finite action bounds")
 
 
 class NonFiniteError(RuntimeError):

@@ -1,0 +1,1 @@
+"""Benchmarks of sb3-omnet (not part of the installed package)."""

@@ -1,0 +1,23 @@
+"""Smoke test of the training-step benchmark (no timing assertions)."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_benchmark_writes_its_table_and_json(tmp_path):
+    subprocess.run(
+        [sys.executable, "-m", "benchmarks.train_step", "--env", "Pendulum-v1", "--repeats", "1", "--gradient-steps", "2",
+         "--fill", "300", "--out", str(tmp_path)],
+        cwd=ROOT, check=True, capture_output=True, timeout=600,
+    )  # fmt: skip
+    record = json.loads((tmp_path / "train_step_Pendulum-v1.json").read_text())
+    results = record["results"]
+    assert set(results) >= {"sb3 SAC(gradient_steps=20)", "sac20", "redq", "omnet"}
+    assert results["sb3 SAC(gradient_steps=20)"]["vs_sb3_sac"] == 1.0 and results["redq"]["flops_vs_redq"] == 1.0
+    # one critic subnet trained per step: far fewer FLOPs than REDQ's ten critics
+    assert results["omnet"]["flops_vs_redq"] < 0.35 and results["omnet"]["mflops_per_gradient_step"] > 0
+    assert "| omnet |" in (tmp_path / "train_step_Pendulum-v1.md").read_text()

@@ -212,3 +212,15 @@ def test_a_run_killed_with_sigkill_resumes_from_its_last_complete_checkpoint(tmp
     steps = int(newest.name.split("_")[2])
     cli(*train_args(steps + 30, "--eval-freq", "-1", "--resume", str(run)), cwd=tmp_path)
     assert OMNetSAC.load(run / "Pendulum-v1.zip").num_timesteps == steps + 30
+
+
+def test_rl_zoo3_plotting_reads_our_runs(tmp_path):
+    cli("train", "--algo", "omnet", "--env", "Pendulum-v1", "-n", "300", "--seed", "0", "--eval-freq", "100",
+        "--eval-episodes", "2", *TINY, cwd=tmp_path)  # fmt: skip
+    result = subprocess.run(
+        [sys.executable, "-m", "rl_zoo3.cli", "all_plots", "-a", "omnet", "-e", "Pendulum-v1", "-f", "logs", "--no-display",
+         "-o", str(tmp_path / "plot")],
+        cwd=tmp_path, capture_output=True, text=True, timeout=300, env={**os.environ, "MPLBACKEND": "Agg"},
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert "Pendulum-v1" in result.stdout and (tmp_path / "plot.pkl").is_file()

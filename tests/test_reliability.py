@@ -135,3 +135,11 @@ def test_check_env_nan_flags_a_nan_observation():
     model = OMNetSAC("MlpPolicy", env, check_env_nan=True, seed=0, **SMALL)
     with pytest.raises(ValueError, match="nan"):
         model.learn(60)
+
+
+def test_skipped_updates_are_not_counted_as_subnet_updates():
+    model = OMNetSAC("MlpPolicy", "Pendulum-v1", seed=0, on_nonfinite="skip", **{**SMALL, "batch_size": 64})
+    model.learn(70)
+    _poison_one_reward(model)
+    model.learn(150, reset_num_timesteps=False)
+    assert model.critic_update_counts.sum().item() == model._n_updates - model.skipped_updates

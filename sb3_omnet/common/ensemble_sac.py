@@ -331,6 +331,8 @@ class EnsembleSAC(SAC):
         infinite = any(m.infinite for _, m in self.critic.q_net.masked_weights() + self.actor.mlp.masked_weights())
         critic_losses: list[th.Tensor] = []
         actor_stats: list[th.Tensor] = []  # per actor update: actor loss, entropy-coefficient loss, Q std
+        critic_steps: list[int] = []  # the steps that ran, and those with an actor update (host-side ints)
+        actor_steps: list[int] = []
 
         for step in range(gradient_steps):
             if infinite:
@@ -359,12 +361,14 @@ class EnsembleSAC(SAC):
             self.critic.optimizer.zero_grad(set_to_none=True)
             critic_loss.backward()
             critic_losses.append(critic_loss.detach())
+            critic_steps.append(step)
 
             # actor + entropy update, on this minibatch, with the critic as it was before its step (REDQ)
             actor_step = (self._n_updates + step + 1) % self.policy_delay == 0
             if actor_step:
                 subnet = None if draws.actor is None else draws.actor[step]
                 actor_stats.append(self._actor_update(obs, subnet, ent_coef))
+                actor_steps.append(step)
 
             self._optimizer_step(self.critic.optimizer, self.critic.q_net, updated)
             if actor_step:
@@ -372,7 +376,7 @@ class EnsembleSAC(SAC):
             if (self._n_updates + step + 1) % self.target_update_interval == 0:
                 polyak_update_(self._target_params, self._source_params, self.tau)
 
-        self._count_updates(draws, gradient_steps, len(actor_stats))
+        self._count_updates(draws, critic_steps, actor_steps)
         self._n_updates += gradient_steps
         self._log_train(critic_losses, actor_stats)  # synchronises: the time below includes the device's work
         self.logger.record_mean("time/grad_steps_per_sec", gradient_steps / (time.perf_counter() - started))
@@ -455,24 +459,20 @@ class EnsembleSAC(SAC):
         q_std = q_pi.detach().std(dim=0).mean() if q_pi.shape[0] > 1 else th.zeros((), device=self.device)
         return th.stack([actor_loss.detach(), ent_coef_loss.detach(), q_std])
 
-    def _count_updates(self, draws: Draws, gradient_steps: int, actor_steps: int) -> None:
-        if draws.updated is None:
-            self.critic_update_counts += gradient_steps
-        else:
-            self.critic_update_counts.index_add_(0, draws.updated.flatten(), th.ones_like(draws.updated.flatten()))
-        if actor_steps == 0:
-            return
-        actor_done = (th.arange(gradient_steps, device=self.device) + self._n_updates + 1) % self.policy_delay == 0
-        if draws.actor is None:
-            self.actor_update_counts += actor_steps
-        else:
-            chosen = draws.actor.flatten()[actor_done]
-            self.actor_update_counts.index_add_(0, chosen, th.ones_like(chosen))
-
-    def set_env(self, env: GymEnv, force_reset: bool = True) -> None:
-        super().set_env(env, force_reset)
-        if self.check_env_nan:
-            self.env = VecCheckNan(self.env, raise_exception=True)  # type: ignore[arg-type]
+    def _count_updates(self, draws: Draws, critic_steps: list[int], actor_steps: list[int]) -> None:
+        """Add this env step's trained members to the update counters (steps skipped as non-finite excluded)."""
+        for counts, rows, steps in (
+            (self.critic_update_counts, draws.updated, critic_steps),
+            (self.actor_update_counts, draws.actor, actor_steps),
+        ):
+            if not steps:
+                continue
+            if rows is None:
+                counts += len(steps)
+                continue
+            if len(steps) < rows.shape[0]:
+                rows = rows[th.as_tensor(steps, device=rows.device)]
+            counts.index_add_(0, rows.flatten(), th.ones_like(rows.flatten()))
 
     def _log_train(self, critic_losses: list[th.Tensor], actor_stats: list[th.Tensor]) -> None:
         """Log the env step's statistics with ONE device-to-host copy, and stop on a non-finite loss."""

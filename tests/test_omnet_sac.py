@@ -189,14 +189,13 @@ def _episodes(trace, env):
     """Subnets used at each step of each episode of one env."""
     episodes, current = [], []
     previous = None
-    for step, (subnets, dones) in enumerate(zip(trace.subnets, trace.dones)):
+    for subnets, dones in zip(trace.subnets, trace.dones):
         acting = previous if previous is not None else subnets  # the subnet that chose this step's action
         current.append(int(acting[env]))
         if dones[env]:
             episodes.append(current)
             current = []
         previous = subnets
-        del step
     return episodes
 
 

@@ -90,8 +90,7 @@ class EnsembleCritic(BaseModel):
         :param detach: evaluate with parameters cut from the graph (gradient flows to ``actions`` only)
         :return: Q-values of shape ``(K, B, 1)``
         """
-        with th.set_grad_enabled(not self.share_features_extractor and th.is_grad_enabled()):
-            features = self.extract_features(obs, self.features_extractor)
+        features = self.extract_features(obs, self.features_extractor)
         return self.q_net(th.cat([features, actions], dim=1), members, detach)
 
     def forward(self, obs: PyTorchObs, actions: th.Tensor) -> tuple[th.Tensor, ...]:

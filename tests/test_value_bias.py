@@ -53,7 +53,7 @@ def test_bias_is_critic_minus_soft_return_over_the_kept_states(tmp_path):
 def test_bias_callback_runs_for_every_kind_of_algorithm(cls, tmp_path):
     model = cls("MlpPolicy", "Pendulum-v1", learning_starts=50, batch_size=16, policy_kwargs=dict(net_arch=[8]), seed=0)
     model.set_logger(configure(str(tmp_path), ["csv"]))
-    callback = ValueBiasCallback(gym.make("Pendulum-v1"), eval_freq=60, n_pairs=20, keep_first=10, log_path=str(tmp_path))
+    callback = ValueBiasCallback("Pendulum-v1", eval_freq=60, n_pairs=20, keep_first=10)  # into the logger folder
     model.learn(220, callback=callback, log_interval=1)  # the logs are written at the end of the first episode
     saved = np.load(tmp_path / "value_bias.npz")
     assert saved["timesteps"].tolist() == [60, 120, 180] and np.all(np.isfinite(saved["normalized_std"]))

@@ -37,18 +37,19 @@ class ValueBiasCallback(BaseCallback):
     ``bias/normalized_std`` (Q - G divided by ``max(|mean G|, 10)``) and ``bias/mc_return``, and appends them to
     ``<log_path>/value_bias.npz``. Works for every algorithm of this package and for SB3's SAC.
 
-    :param eval_env: a gymnasium env (not vectorised), like the training env
+    :param eval_env: a gymnasium env (not vectorised) like the training env, or its id (for rl_zoo3's ``callback``
+        hyperparameter: ``callback: [{"sb3_omnet.common.value_bias.ValueBiasCallback": {"eval_env": "Hopper-v4"}}]``)
     :param eval_freq: env steps between measurements
     :param n_pairs: (s, a) pairs per measurement (REDQ: 1000)
     :param keep_first: states kept from the start of each episode (REDQ: about 350)
-    :param log_path: folder of ``value_bias.npz`` (``None``: not written)
+    :param log_path: folder of ``value_bias.npz`` (``None``: the logger's folder, when it has one)
     :param seed: seed of the evaluation env's first reset
     :param verbose: 1 prints each measurement
     """
 
     def __init__(
         self,
-        eval_env: gym.Env,
+        eval_env: gym.Env | str,
         eval_freq: int = 5000,
         n_pairs: int = 1000,
         keep_first: int = 350,
@@ -60,7 +61,8 @@ class ValueBiasCallback(BaseCallback):
         for name, value in (("eval_freq", eval_freq), ("n_pairs", n_pairs), ("keep_first", keep_first)):
             if isinstance(value, bool) or not isinstance(value, int) or value < 1:
                 raise ValueError(f"{name}={value!r} is not allowed: use an int >= 1")
-        self.eval_env, self.eval_freq, self.n_pairs, self.keep_first = eval_env, eval_freq, n_pairs, keep_first
+        self.eval_env = gym.make(eval_env) if isinstance(eval_env, str) else eval_env
+        self.eval_freq, self.n_pairs, self.keep_first = eval_freq, n_pairs, keep_first
         self.log_path, self.seed = log_path, seed
         self.history: dict[str, list[float]] = {"timesteps": [], "mean": [], "normalized_mean": [], "normalized_std": []}
 
@@ -137,10 +139,11 @@ class ValueBiasCallback(BaseCallback):
             self.history[key].append(value)
         self.logger.record("bias/mc_return", float(returns.mean()))
         self.history["timesteps"].append(float(self.num_timesteps))
-        if self.log_path is not None:
-            Path(self.log_path).mkdir(parents=True, exist_ok=True)
+        folder = self.log_path or self.logger.get_dir()
+        if folder is not None:
+            Path(folder).mkdir(parents=True, exist_ok=True)
             arrays: dict[str, np.ndarray] = {k: np.array(v) for k, v in self.history.items()}
-            np.savez(Path(self.log_path) / "value_bias.npz", **arrays)  # type: ignore[arg-type]
+            np.savez(Path(folder) / "value_bias.npz", **arrays)  # type: ignore[arg-type]
         if self.verbose:
             print(f"value bias at {self.num_timesteps} steps: {result}")
         return result

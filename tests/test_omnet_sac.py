@@ -227,6 +227,14 @@ def test_rollout_action_comes_from_the_env_subnet():
     th.testing.assert_close(action, th.tanh(mean[0]))
 
 
+def test_deterministic_mean_predict_draws_no_random_numbers():
+    model = small_model()
+    obs = np.zeros((2, 3), np.float32)
+    state = th.get_rng_state()
+    model.predict(obs, episode_start=np.ones(2, bool), deterministic=True)
+    assert th.equal(state, th.get_rng_state())
+
+
 def test_deterministic_predict_modes():
     model = small_model()
     obs = np.random.default_rng(0).uniform(-1, 1, (4, 3)).astype(np.float32)

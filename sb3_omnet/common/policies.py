@@ -369,8 +369,10 @@ class EnsembleSACPolicy(SACPolicy):
         episode_start: np.ndarray | None = None,
         deterministic: bool = False,
     ) -> tuple[np.ndarray, tuple[np.ndarray, ...] | None]:
-        # episode starts decide when a "per_episode" evaluation draws a new subnet for an env
-        if self.actor.has_subnets and isinstance(observation, np.ndarray) and not self.actor._in_rollout:
+        # episode starts decide when a per-episode evaluation subnet is drawn; a deterministic "mean" predict
+        # uses every subnet and draws nothing (so evaluating does not move the training's random stream)
+        per_episode = self.actor.eval_subnets == "per_episode" or (self.actor.eval_subnets == "mean" and not deterministic)
+        if self.actor.has_subnets and per_episode and isinstance(observation, np.ndarray) and not self.actor._in_rollout:
             batched = observation.ndim > len(self.observation_space.shape or ())
             self.actor.begin_episodes(len(observation) if batched else 1, episode_start)
         return super().predict(observation, state, episode_start, deterministic)

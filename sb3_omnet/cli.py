@@ -4,8 +4,16 @@ package's algorithms registered and its hyperparameter files as the default conf
 
     sb3-omnet train --algo omnet --env Hopper-v4 --seed 0 -tb runs --eval-freq 5000 --save-freq 10000
     sb3-omnet train --algo omnet --env Hopper-v4 --resume logs/omnet/Hopper-v4_1/rl_model_100000_steps.zip
+    sb3-omnet train --algo omnet --env Hopper-v4 --run-folder runs/omnet-seed0   # this exact run folder
     sb3-omnet enjoy --algo omnet --env Hopper-v4 -f logs --exp-id 1
     sb3-omnet record-video --algo omnet --env Hopper-v4 -f logs --exp-id 1 -n 1000
+
+``sweep`` runs a grid of such trainings on Ray (an embedded local Ray, or a cluster with ``--address``);
+``sweep-status`` shows how far a sweep got::
+
+    sb3-omnet sweep main -f sweeps/main                      # a grid shipped with the package (sb3_omnet/grids)
+    sb3-omnet sweep --algos omnet sac20 --envs Hopper-v4 --seeds 0 1 -n 30000 --axis policy_kwargs.sparsity=0.3,0.7
+    sb3-omnet sweep-status sweeps/main
 
 Errors in what is asked (unknown algorithm or env, malformed hyperparameter file, a hyperparameter the
 algorithm does not accept, a bad value) print one line and exit with code 2.
@@ -25,7 +33,7 @@ import sb3_omnet  # registers this package's environments
 from sb3_omnet.common.checkpoints import latest_checkpoint
 from sb3_omnet.presets import HYPERPARAMS_DIR
 
-COMMANDS = ("train", "enjoy", "record-video")
+COMMANDS = ("train", "enjoy", "record-video", "sweep", "sweep-status")
 
 
 def _fail(command: str, message: str) -> None:
@@ -112,6 +120,13 @@ def _run_zoo(command: str, argv: list[str], entry: Callable[[], object]) -> None
 def train(argv: list[str]) -> None:
     """``sb3-omnet train``: rl_zoo3's ``train`` with this package's algorithms and hyperparameter files."""
     argv = ["-i" if a == "--resume" else a for a in argv]
+    run_folder = None
+    if "--run-folder" in argv:  # ours, not rl_zoo3's: the run's exact folder
+        where = argv.index("--run-folder")
+        if where + 1 >= len(argv):
+            _fail("train", "--run-folder needs a folder")
+        run_folder = argv[where + 1]
+        del argv[where : where + 2]
     if "-i" in argv and argv.index("-i") + 1 < len(argv) and Path(argv[argv.index("-i") + 1]).is_dir():
         folder = argv[argv.index("-i") + 1]  # a run folder: its newest complete checkpoint
         newest = latest_checkpoint(folder)
@@ -136,6 +151,7 @@ def train(argv: list[str]) -> None:
     from sb3_omnet.zoo import OMNetExperimentManager
 
     rl_zoo3.train.ExperimentManager = OMNetExperimentManager  # type: ignore[misc]
+    OMNetExperimentManager.run_folder = run_folder
     _run_zoo("train", argv, rl_zoo3.train.train)
 
 
@@ -155,6 +171,115 @@ def record_video(argv: list[str]) -> None:
     _run_zoo("record-video", argv, lambda: runpy.run_module("rl_zoo3.record_video", run_name="__main__"))
 
 
+def _sweep_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="sb3-omnet sweep", description="Run a grid of trainings on Ray.")
+    parser.add_argument("grid", nargs="?", help="a grid file, or the name of a shipped grid (main, sparsity, ...)")
+    parser.add_argument("--algos", nargs="+", help="algorithms (with a grid file: run only these)")
+    parser.add_argument("--envs", nargs="+", help="gymnasium env ids")
+    parser.add_argument("--seeds", nargs="+", type=int, help="seeds (default: 0)")
+    parser.add_argument("-n", "--n-timesteps", type=int, help="env steps per trial")
+    parser.add_argument("--axis", action="append", default=[], metavar="NAME=V1,V2",
+                        help="a hyperparameter axis (policy kwargs as policy_kwargs.NAME); repeat for a product")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        help="a fixed hyperparameter for every trial (policy kwargs as policy_kwargs.NAME)")
+    parser.add_argument("--train-args", help="further sb3-omnet train arguments, e.g. '--eval-freq 5000'")
+    parser.add_argument("-f", "--folder", help="sweep folder (default: the grid's 'folder', else sweeps/<grid name>)")
+    parser.add_argument("--address", help="address of a running Ray cluster (default: start a local Ray)")
+    parser.add_argument("--num-cpus", type=int, help="CPUs of the local Ray (default: all)")
+    parser.add_argument("--cpus-per-trial", type=int, default=1)
+    parser.add_argument("--gpus-per-trial", type=float, default=0.0)
+    parser.add_argument("--max-retries", type=int, default=2, help="attempts after the first for a failing trial")
+    parser.add_argument("--dry-run", action="store_true", help="list the trials and their state, run nothing")
+    parser.add_argument("--no-progress", action="store_true")
+    return parser  # fmt: skip
+
+
+def _sweep_grid(args: argparse.Namespace) -> tuple[dict, str]:
+    import yaml
+
+    from sb3_omnet.sweeps.grid import GridError, load_grid
+
+    try:
+        grid = load_grid(args.grid) if args.grid else {}
+    except GridError as error:
+        _fail("sweep", str(error))
+    if args.envs:
+        grid["envs"] = args.envs
+    if args.seeds:
+        grid["seeds"] = args.seeds
+    if args.n_timesteps is not None:
+        grid["n_timesteps"] = args.n_timesteps
+    if args.train_args:
+        grid["train_args"] = args.train_args
+    if args.algos and "experiments" not in grid:
+        grid["algos"] = args.algos
+    for flag, items, key in (("--axis", args.axis, "axes"), ("--set", args.set, "hyperparams")):
+        for item in items:
+            name, _, values = item.partition("=")
+            if not name or not values:
+                _fail("sweep", f"{flag} {item!r}: use NAME=VALUE{',V2' if key == 'axes' else ''} (e.g. policy_kwargs.sparsity=0.3)")
+            try:
+                grid.setdefault(key, {})[name] = yaml.safe_load(f"[{values}]" if key == "axes" else values)
+            except yaml.YAMLError:
+                _fail("sweep", f"{flag} {item!r}: cannot read the value(s) {values!r}")
+    name = Path(args.grid).stem if args.grid else "sweep"
+    return grid, args.folder or grid.get("folder") or f"sweeps/{name}"
+
+
+def sweep(argv: list[str]) -> None:
+    """``sb3-omnet sweep``: expand a grid into trials and run the unfinished ones on Ray."""
+    from sb3_omnet.sweeps.grid import GridError, expand
+    from sb3_omnet.sweeps.runner import format_summary, run_sweep, summarize
+
+    args = _sweep_parser().parse_args(argv)
+    if not args.grid and not args.algos:
+        _fail("sweep", "give a grid file (or a shipped grid's name) or --algos and --envs")
+    for name in ("cpus_per_trial", "max_retries", "num_cpus"):
+        value = getattr(args, name)
+        if value is not None and value < (0 if name == "max_retries" else 1):
+            _fail("sweep", f"--{name.replace('_', '-')} {value}: must be >= {0 if name == 'max_retries' else 1}")
+    if args.gpus_per_trial < 0:
+        _fail("sweep", f"--gpus-per-trial {args.gpus_per_trial}: must be >= 0")
+    grid, folder = _sweep_grid(args)
+    try:
+        trials = expand(grid)
+    except GridError as error:
+        _fail("sweep", str(error))
+    if args.algos and "experiments" in grid:
+        trials = [t for t in trials if t.algo in args.algos]
+    if args.dry_run:
+        by_state = summarize(trials, folder)
+        print("\n".join(f"{next(s for s, runs in by_state.items() if str(Path(folder) / t.name) in runs):12} {t.name}"
+                        for t in trials))  # fmt: skip
+        return
+    by_state = run_sweep(trials, folder, grid, args.address, args.num_cpus, args.cpus_per_trial, args.gpus_per_trial,
+                         args.max_retries, progress=not args.no_progress)  # fmt: skip
+    print(format_summary(by_state))
+    if by_state["failed"] or by_state["interrupted"]:
+        raise SystemExit(1)
+
+
+def sweep_status(argv: list[str]) -> None:
+    """``sb3-omnet sweep-status FOLDER``: the trials of a sweep by state, with their folders."""
+    from sb3_omnet.sweeps.grid import GridError, expand, load_grid
+    from sb3_omnet.sweeps.runner import GRID_COPY, format_summary, summarize
+
+    parser = argparse.ArgumentParser(prog="sb3-omnet sweep-status", description="Show how far a sweep got.")
+    parser.add_argument("folder", help="a sweep folder (holding sweep.yml), or a grid file")
+    parser.add_argument("-v", "--verbose", action="store_true", help="list every trial's folder")
+    args = parser.parse_args(argv)
+    source = Path(args.folder) / GRID_COPY if Path(args.folder).is_dir() else Path(args.folder)
+    if not source.is_file():
+        _fail("sweep-status", f"{args.folder}: neither a sweep folder (no {GRID_COPY} in it) nor a grid file")
+    try:
+        grid = load_grid(source)
+        trials = expand(grid)
+    except GridError as error:
+        _fail("sweep-status", str(error))
+    folder = args.folder if Path(args.folder).is_dir() else grid.get("folder") or f"sweeps/{source.stem}"
+    print(f"sweep {folder}: " + format_summary(summarize(trials, folder), verbose=args.verbose))
+
+
 def main(argv: Sequence[str] | None = None) -> None:
     """Entry point of ``sb3-omnet`` and ``python -m sb3_omnet``."""
     argv = list(sys.argv[1:] if argv is None else argv)
@@ -163,7 +288,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         print(f"commands: {', '.join(COMMANDS)}; 'sb3-omnet COMMAND --help' lists a command's options")
         raise SystemExit(0 if argv else 2)
     command, rest = argv[0], argv[1:]
-    handlers = {"train": train, "enjoy": enjoy, "record-video": record_video}
+    handlers = {"train": train, "enjoy": enjoy, "record-video": record_video, "sweep": sweep, "sweep-status": sweep_status}
     if command not in handlers:
         _fail(command, f"unknown command (allowed: {', '.join(COMMANDS)})")
     handlers[command](rest)

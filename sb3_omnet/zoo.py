@@ -107,11 +107,17 @@ class OMNetExperimentManager(ExperimentManager):
     rl_zoo3's ``ExperimentManager`` with: checkpoints written atomically with their replay buffer, the
     TensorBoard layout, and resuming in place: ``-i/--resume CHECKPOINT`` continues the run in the checkpoint's
     folder with the same step counters (``-n`` is the run's total budget), the same TensorBoard curves and the
-    same ``evaluations.npz``.
+    same ``evaluations.npz``. ``run_folder`` (``sb3-omnet train --run-folder``) names the run's folder instead of
+    rl_zoo3's next free ``<env>_<id>``, so that a sweep knows where each trial lives.
     """
+
+    run_folder: str | None = None
 
     def __init__(self, args: Any, algo: str, env_id: str, *rest: Any, **kwargs: Any) -> None:
         super().__init__(args, algo, env_id, *rest, **kwargs)
+        if self.run_folder is not None:
+            self.save_path = os.path.abspath(self.run_folder)
+            self.params_path = os.path.join(self.save_path, self.env_name)
         if self.trained_agent:
             self.save_path = os.path.dirname(os.path.abspath(self.trained_agent))
             self.params_path = os.path.join(self.save_path, self.env_name)
@@ -144,6 +150,8 @@ class OMNetExperimentManager(ExperimentManager):
                 )
             if isinstance(callback, EvalCallback) and self.trained_agent:
                 _restore_evaluations(callback, os.path.join(self.save_path, "evaluations.npz"))
+            if getattr(callback, "log_path", "") is None:  # a measuring callback (value bias, positions): the run folder
+                callback.log_path = self.save_path  # type: ignore[attr-defined]
         self.callbacks.append(TensorBoardLayoutCallback())
 
     def _load_pretrained_agent(self, hyperparams: dict[str, Any], env: VecEnv) -> BaseAlgorithm:

@@ -37,19 +37,20 @@ class ValueBiasCallback(BaseCallback):
     ``bias/normalized_std`` (Q - G divided by ``max(|mean G|, 10)``) and ``bias/mc_return``, and appends them to
     ``<log_path>/value_bias.npz``. Works for every algorithm of this package and for SB3's SAC.
 
-    :param eval_env: a gymnasium env (not vectorised) like the training env, or its id (for rl_zoo3's ``callback``
-        hyperparameter: ``callback: [{"sb3_omnet.common.value_bias.ValueBiasCallback": {"eval_env": "Hopper-v4"}}]``)
+    :param eval_env: a gymnasium env (not vectorised) like the training env, or its id; ``None``: a new env made
+        from the training env's id (rl_zoo3's ``callback: sb3_omnet.common.value_bias.ValueBiasCallback``)
     :param eval_freq: env steps between measurements
     :param n_pairs: (s, a) pairs per measurement (REDQ: 1000)
     :param keep_first: states kept from the start of each episode (REDQ: about 350)
-    :param log_path: folder of ``value_bias.npz`` (``None``: the logger's folder, when it has one)
+    :param log_path: folder of ``value_bias.npz`` (``None``: the run folder under ``sb3-omnet train``, else the
+        logger's folder)
     :param seed: seed of the evaluation env's first reset
     :param verbose: 1 prints each measurement
     """
 
     def __init__(
         self,
-        eval_env: gym.Env | str,
+        eval_env: gym.Env | str | None = None,
         eval_freq: int = 5000,
         n_pairs: int = 1000,
         keep_first: int = 350,
@@ -65,6 +66,13 @@ class ValueBiasCallback(BaseCallback):
         self.eval_freq, self.n_pairs, self.keep_first = eval_freq, n_pairs, keep_first
         self.log_path, self.seed = log_path, seed
         self.history: dict[str, list[float]] = {"timesteps": [], "mean": [], "normalized_mean": [], "normalized_std": []}
+
+    def _init_callback(self) -> None:
+        if self.eval_env is None:  # a fresh env like the training env (its id, without the training env's wrappers)
+            spec = self.training_env.get_attr("spec")[0]
+            if spec is None:
+                raise ValueError("ValueBiasCallback: the training env has no gymnasium id: pass eval_env")
+            self.eval_env = gym.make(spec.id)
 
     def _on_step(self) -> bool:
         if self.n_calls % self.eval_freq == 0:

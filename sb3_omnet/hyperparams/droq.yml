@@ -19,13 +19,17 @@ Ant-v4:
 Humanoid-v4:
   <<: *paper
   policy_kwargs: "dict(n_critics=2, dropout=0.03, layer_norm=True, net_arch=[256, 256])"
-PointMaze2D-v0: &other
+PointMaze2D-v0:
   <<: *paper
   n_timesteps: 30000
   learning_starts: 1000
   policy_kwargs: "dict(n_critics=2, dropout=0.01, layer_norm=True, net_arch=[256, 256])"
+  # every position reached, for the visitation maps (sb3-omnet maze-visitation)
+  callback: sb3_omnet.analysis.visitation.PositionRecorder
 Pendulum-v1:
-  <<: *other
+  <<: *paper
+  learning_starts: 1000
+  policy_kwargs: "dict(n_critics=2, dropout=0.01, layer_norm=True, net_arch=[256, 256])"
   n_timesteps: 5000
 default:
   <<: *paper

@@ -21,13 +21,17 @@ Ant-v4:
 Humanoid-v4:
   <<: *paper
   target_entropy: -2.0
-PointMaze2D-v0: &other
+PointMaze2D-v0:
   <<: *paper
   target_entropy: 'auto'
   n_timesteps: 30000
   learning_starts: 1000
+  # every position reached, for the visitation maps (sb3-omnet maze-visitation)
+  callback: sb3_omnet.analysis.visitation.PositionRecorder
 Pendulum-v1:
-  <<: *other
+  <<: *paper
+  target_entropy: 'auto'
+  learning_starts: 1000
   n_timesteps: 5000
 default:
   <<: *paper

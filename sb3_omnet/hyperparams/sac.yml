@@ -15,6 +15,8 @@ PointMaze2D-v0:
   <<: *paper
   n_timesteps: 30000
   learning_starts: 1000
+  # every position reached, for the visitation maps (sb3-omnet maze-visitation)
+  callback: sb3_omnet.analysis.visitation.PositionRecorder
 Pendulum-v1:
   <<: *paper
   n_timesteps: 5000

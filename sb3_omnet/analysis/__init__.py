@@ -1,0 +1,1 @@
+"""Tools for the paper's evidence: visitation and trajectory maps, run folders, result figures."""

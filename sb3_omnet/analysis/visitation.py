@@ -1,0 +1,117 @@
+"""
+Diversity of exploration (the paper's Section 4.2, Figures 5-6): where an agent goes in its first K env steps
+after the warm-up. :class:`PositionRecorder` writes every position a training run reaches to ``positions.npz`` in
+the run folder; :func:`visitation_counts` and :func:`visited_fraction` turn them into a grid map and one number.
+"""
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
+
+from sb3_omnet.common.checkpoints import atomic_write
+
+POSITIONS_FILE = "positions.npz"
+
+
+class PositionRecorder(BaseCallback):
+    """
+    Record the observation each env step reaches (the terminal observation when an episode ends), with the env
+    step it belongs to, and save them to ``<log_path>/positions.npz`` (keys ``positions`` (T, n_envs, obs_dim),
+    ``timesteps`` (T,), ``learning_starts``). On the maze the observation is the position. Saved atomically every
+    ``save_freq`` steps and at the end of training; a resumed run continues the file.
+
+    :param log_path: folder of the file; ``None``: the run folder when run by ``sb3-omnet train``, else the logger's
+    :param save_freq: env steps between saves
+    :param verbose: verbosity level
+    """
+
+    def __init__(self, log_path: str | None = None, save_freq: int = 1000, verbose: int = 0) -> None:
+        super().__init__(verbose)
+        if isinstance(save_freq, bool) or not isinstance(save_freq, int) or save_freq < 1:
+            raise ValueError(f"save_freq={save_freq!r} is not allowed: use an int >= 1")
+        self.log_path, self.save_freq = log_path, save_freq
+        self.positions: list[np.ndarray] = []
+        self.timesteps: list[int] = []
+
+    @property
+    def path(self) -> Path:
+        folder = self.log_path or self.logger.get_dir()
+        if folder is None:
+            raise ValueError("PositionRecorder needs a log_path (the logger has no folder)")
+        return Path(folder) / POSITIONS_FILE
+
+    def _on_training_start(self) -> None:
+        self.positions, self.timesteps = [], []
+        if self.num_timesteps > 0 and self.path.is_file():  # a resumed run: keep what the earlier process saw
+            with np.load(self.path) as data:
+                keep = data["timesteps"] <= self.num_timesteps
+                self.positions = list(data["positions"][keep])
+                self.timesteps = [int(t) for t in data["timesteps"][keep]]
+
+    def _on_step(self) -> bool:
+        reached = np.array(self.locals["new_obs"], dtype=np.float32, copy=True)
+        for env in np.flatnonzero(self.locals["dones"]):
+            reached[env] = self.locals["infos"][env]["terminal_observation"]
+        self.positions.append(reached.reshape(reached.shape[0], -1))
+        self.timesteps.append(self.num_timesteps)
+        if self.n_calls % self.save_freq == 0:
+            self.save()
+        return True
+
+    def _on_training_end(self) -> None:
+        self.save()
+
+    def save(self) -> None:
+        """Write everything recorded so far."""
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        arrays: dict[str, Any] = {
+            "positions": np.array(self.positions, dtype=np.float32),
+            "timesteps": np.array(self.timesteps, dtype=np.int64),
+            "learning_starts": np.int64(self.model.learning_starts),  # type: ignore[attr-defined]
+        }
+
+        def write(tmp: str) -> None:
+            with open(tmp, "wb") as file:
+                np.savez(file, **arrays)
+
+        atomic_write(write, self.path)
+
+
+def load_positions(run: str | Path, first_steps: int) -> np.ndarray:
+    """
+    :param run: a run folder holding ``positions.npz`` (or the file itself)
+    :param first_steps: how many env steps after the warm-up to keep
+    :return: the positions reached in the first ``first_steps`` env steps after the warm-up, shape (n, obs_dim)
+    """
+    path = Path(run)
+    path = path / POSITIONS_FILE if path.is_dir() else path
+    with np.load(path) as data:
+        steps, positions, warmup = data["timesteps"], data["positions"], int(data["learning_starts"])
+    if steps.size == 0 or steps.max() < warmup + first_steps:
+        recorded = int(steps.max()) if steps.size else 0
+        raise ValueError(
+            f"{path}: holds {recorded} env steps, fewer than the warm-up ({warmup}) plus the {first_steps} asked for"
+        )
+    keep = (steps > warmup) & (steps <= warmup + first_steps)
+    return positions[keep].reshape(-1, positions.shape[-1])
+
+
+def visitation_counts(positions: np.ndarray, bins: int = 30, bounds: tuple[float, float] = (0.0, 1.0)) -> np.ndarray:
+    """
+    :param positions: 2-D positions, shape (n, 2)
+    :param bins: cells per side
+    :param bounds: the square's low and high coordinate
+    :return: visits per cell, shape (bins, bins), indexed ``[x cell, y cell]``
+    """
+    if positions.ndim != 2 or positions.shape[1] != 2:
+        raise ValueError(f"positions must have shape (n, 2), got {positions.shape}")
+    edges = np.linspace(bounds[0], bounds[1], bins + 1)
+    counts, _, _ = np.histogram2d(positions[:, 0], positions[:, 1], bins=(edges, edges))
+    return counts
+
+
+def visited_fraction(counts: np.ndarray) -> float:
+    """:return: the fraction of the grid's cells visited at least once"""
+    return float((counts > 0).mean())

@@ -1,0 +1,102 @@
+"""
+Running a sweep's trials as Ray tasks: an embedded local Ray (one trial per free core) or an existing cluster
+(``address``). Ray schedules, retries (``max_retries``) and reports; each task runs one trial in a fresh worker
+process (``max_calls=1``) and writes only into that trial's run folder, so the sweep folder must be on a file
+system every node sees.
+"""
+
+import os
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from sb3_omnet.sweeps.grid import Trial
+from sb3_omnet.sweeps.trials import STATES, read_state, run_trial, trial_state, write_state
+
+GRID_COPY = "sweep.yml"
+
+
+def _task(trial: dict[str, Any], folder: str, threads: int, device: str) -> dict[str, Any]:
+    return run_trial(Trial(**{k: tuple(v) if isinstance(v, list) else v for k, v in trial.items()}), folder, threads, device)
+
+
+def run_sweep(
+    trials: list[Trial],
+    folder: str | Path,
+    grid: dict[str, Any],
+    address: str | None = None,
+    num_cpus: int | None = None,
+    cpus_per_trial: int = 1,
+    gpus_per_trial: float = 0.0,
+    max_retries: int = 2,
+    progress: bool = True,
+) -> dict[str, list[str]]:
+    """
+    Run every trial that is not finished; finished ones are never rerun, interrupted ones continue from their
+    newest checkpoint, a trial that keeps failing is reported without stopping the others.
+
+    :param trials: the expanded grid
+    :param folder: the sweep folder
+    :param grid: the grid itself, saved as ``<folder>/sweep.yml`` for ``sb3-omnet sweep-status``
+    :param address: a Ray cluster's address; ``None`` starts an embedded local Ray
+    :param num_cpus: CPUs of the embedded Ray (``None``: all of this machine's)
+    :param cpus_per_trial: CPUs (and torch threads) per trial
+    :param gpus_per_trial: GPUs per trial (> 0 trains on ``cuda``)
+    :param max_retries: attempts after the first one for a trial that fails
+    :param progress: show a progress bar
+    :return: the run folders of the trials by final state
+    """
+    import ray
+    from tqdm.auto import tqdm
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / GRID_COPY).write_text(yaml.safe_dump({**grid, "folder": str(folder)}, sort_keys=False))
+    todo = [t for t in trials if trial_state(folder, t) != "done"]
+    if todo:
+        if address is None:
+            ray.init(num_cpus=num_cpus or os.cpu_count(), include_dashboard=False, log_to_driver=False)
+        else:
+            ray.init(address=address, log_to_driver=False)
+        try:
+            remote = ray.remote(max_calls=1)(_task).options(
+                num_cpus=cpus_per_trial, num_gpus=gpus_per_trial, max_retries=max_retries, retry_exceptions=True
+            )
+            device = "cuda" if gpus_per_trial > 0 else "cpu"
+            pending = {remote.remote(t.to_dict(), str(folder.resolve()), cpus_per_trial, device): t for t in todo}
+            with tqdm(total=len(trials), initial=len(trials) - len(todo), desc="trials", disable=not progress) as bar:
+                while pending:
+                    ready, _ = ray.wait(list(pending), num_returns=1)
+                    trial = pending.pop(ready[0])
+                    try:
+                        ray.get(ready[0])
+                    except Exception as error:  # retries exhausted: record it, let the others go on
+                        state = read_state(folder / trial.name)
+                        if state.get("status") != "failed":  # the worker died before it could say so
+                            write_state(folder / trial.name, status="failed", error=str(error).splitlines()[0],
+                                        attempts=state.get("attempts", 0), trial=trial.to_dict())  # fmt: skip
+                        bar.write(f"failed: {trial.name} ({read_state(folder / trial.name).get('error')})")
+                    bar.update(1)
+        finally:
+            ray.shutdown()
+    return summarize(trials, folder)
+
+
+def summarize(trials: list[Trial], folder: str | Path) -> dict[str, list[str]]:
+    """:return: the run folders of ``trials`` by state (done, running, interrupted, failed, pending)"""
+    by_state: dict[str, list[str]] = {state: [] for state in STATES}
+    for trial in trials:
+        by_state[trial_state(folder, trial)].append(str(Path(folder) / trial.name))
+    return by_state
+
+
+def format_summary(by_state: dict[str, list[str]], verbose: bool = False) -> str:
+    """:return: one line of counts, then (for failed and interrupted trials, or all with ``verbose``) their folders"""
+    counts = Counter({state: len(runs) for state, runs in by_state.items()})
+    lines = [", ".join(f"{counts[s]} {s}" for s in STATES) + f" (of {sum(counts.values())} trials)"]
+    for state in STATES:
+        if by_state[state] and (verbose or state in ("failed", "interrupted", "running")):
+            lines += [f"  {state}: {run}" for run in by_state[state]]
+    return "\n".join(lines)

@@ -1,0 +1,116 @@
+"""
+One sweep trial on disk: its state (``trial.json`` in the run folder) and running it as ``sb3-omnet train`` does,
+fresh, continued from its newest checkpoint, or not at all when it is finished.
+"""
+
+import contextlib
+import json
+import os
+import shutil
+import socket
+import time
+import traceback
+from pathlib import Path
+from typing import Any
+
+from sb3_omnet.common.checkpoints import atomic_write, latest_checkpoint
+from sb3_omnet.sweeps.grid import Trial
+
+STATE_FILE = "trial.json"
+LOG_FILE = "train.log"
+STATES = ("done", "running", "interrupted", "failed", "pending")
+
+
+class TrialFailed(RuntimeError):
+    """A trial's training ended with an error; the message names the trial and its log file."""
+
+
+def read_state(run: Path) -> dict[str, Any]:
+    """:return: the trial's saved state (``{}`` when it never started)"""
+    try:
+        with open(run / STATE_FILE) as file:
+            return json.load(file)
+    except (FileNotFoundError, json.JSONDecodeError):
+        return {}
+
+
+def write_state(run: Path, **state: Any) -> None:
+    run.mkdir(parents=True, exist_ok=True)
+    text = json.dumps(state, indent=1)
+    atomic_write(lambda tmp: Path(tmp).write_text(text), run / STATE_FILE)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def trial_state(folder: str | Path, trial: Trial) -> str:
+    """
+    :return: ``"done"`` (finished: state file and final model present), ``"running"``, ``"interrupted"`` (it
+        started here and its process is gone), ``"failed"`` (its last attempt raised) or ``"pending"``
+    """
+    run = Path(folder) / trial.name
+    state = read_state(run)
+    status = state.get("status", "pending")
+    if status == "done":
+        return "done" if (run / f"{trial.env}.zip").is_file() else "interrupted"
+    if status == "running" and state.get("host") == socket.gethostname() and not _alive(int(state.get("pid", 0))):
+        return "interrupted"
+    return status if status in STATES else "pending"
+
+
+def run_trial(trial: Trial, folder: str | Path, threads: int = 1, device: str = "auto") -> dict[str, Any]:
+    """
+    Run ``trial`` in this process, as ``sb3-omnet train`` would, with its output in ``<run>/train.log``: nothing
+    when it is done, from its newest complete checkpoint when one exists, else from scratch.
+
+    :param trial: the trial
+    :param folder: the sweep folder
+    :param threads: torch threads
+    :param device: torch device of the training
+    :return: the trial's final state
+    :raises TrialFailed: when the training raises or exits with an error
+    """
+    from sb3_omnet.cli import main as cli_main
+
+    run = Path(folder) / trial.name
+    if trial_state(folder, trial) == "done":
+        return read_state(run)
+    argv = trial.train_argv(folder) + ["--num-threads", str(threads), "--device", device]
+    checkpoint = latest_checkpoint(run) if run.is_dir() else None
+    if checkpoint is not None:
+        argv += ["--resume", str(run)]
+    elif run.is_dir():  # an attempt that stopped before its first checkpoint: start over, keep its log
+        for path in run.iterdir():
+            if path.name != LOG_FILE:
+                shutil.rmtree(path) if path.is_dir() else path.unlink()
+    attempts = int(read_state(run).get("attempts", 0)) + 1
+    started = time.time()
+    write_state(run, status="running", host=socket.gethostname(), pid=os.getpid(), attempts=attempts, started=started,
+                resumed_from=str(checkpoint) if checkpoint else None, trial=trial.to_dict())  # fmt: skip
+    code: Any = 0
+    with open(run / LOG_FILE, "a") as log, contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
+        print(f"=== attempt {attempts}: sb3-omnet train {' '.join(argv)}", flush=True)
+        try:
+            cli_main(["train", *argv])
+        except SystemExit as error:
+            code = error.code
+        except BaseException:
+            traceback.print_exc()
+            code = "exception"
+    final = run / f"{trial.env}.zip"
+    if code not in (0, None) or not final.is_file():
+        reason = f"exit {code}" if code not in (0, None) else "no final model written"
+        write_state(run, status="failed", host=socket.gethostname(), pid=os.getpid(), attempts=attempts,
+                    error=reason, trial=trial.to_dict())  # fmt: skip
+        raise TrialFailed(f"trial {trial.name} failed ({reason}); see {run / LOG_FILE}")
+    state = {"status": "done", "attempts": attempts, "wall_s": round(time.time() - started, 1), "trial": trial.to_dict()}
+    write_state(run, **state)
+    return state
+

@@ -173,6 +173,10 @@ class OMNetExperimentManager(ExperimentManager):
         if self.callbacks:
             kwargs["callback"] = self.callbacks
         remaining = self.n_timesteps - (model.num_timesteps if self.trained_agent else 0)
+        if self.trained_agent:  # evaluate on the run's env-step grid, where the uninterrupted run would have
+            for callback in self.callbacks:
+                if isinstance(callback, EvalCallback):
+                    callback.n_calls = model.num_timesteps // model.n_envs
         if self.trained_agent and isinstance(model, EnsembleSAC):
             exact = model.resume_episodes()
             print(f"Resuming at step {model.num_timesteps}: " + ("exactly, at an episode boundary" if exact else

@@ -73,9 +73,17 @@ class ValueBiasCallback(BaseCallback):
             if spec is None:
                 raise ValueError("ValueBiasCallback: the training env has no gymnasium id: pass eval_env")
             self.eval_env = gym.make(spec.id)
+        self._measured_up_to = self.model.num_timesteps // self.eval_freq
+        folder = self.log_path or self.logger.get_dir()
+        path = Path(folder) / "value_bias.npz" if folder is not None else None
+        if self.model.num_timesteps > 0 and path is not None and path.is_file():  # a resumed run continues its file
+            with np.load(path) as data:
+                keep = data["timesteps"] <= self.model.num_timesteps
+                self.history = {key: [float(v) for v in data[key][keep]] for key in self.history}
 
     def _on_step(self) -> bool:
-        if self.n_calls % self.eval_freq == 0:
+        if self.num_timesteps // self.eval_freq > self._measured_up_to:  # on the env-step grid, also after a resume
+            self._measured_up_to = self.num_timesteps // self.eval_freq
             self.measure()
         return True
 

@@ -83,14 +83,14 @@ def run_trial(trial: Trial, folder: str | Path, threads: int = 1, device: str = 
     if trial_state(folder, trial) == "done":
         return read_state(run)
     argv = trial.train_argv(folder) + ["--num-threads", str(threads), "--device", device]
+    attempts = int(read_state(run).get("attempts", 0)) + 1
     checkpoint = latest_checkpoint(run) if run.is_dir() else None
     if checkpoint is not None:
         argv += ["--resume", str(run)]
-    elif run.is_dir():  # an attempt that stopped before its first checkpoint: start over, keep its log
+    elif run.is_dir():  # an attempt that stopped before its first checkpoint: start over, keep its log and state
         for path in run.iterdir():
-            if path.name != LOG_FILE:
+            if path.name not in (LOG_FILE, STATE_FILE):
                 shutil.rmtree(path) if path.is_dir() else path.unlink()
-    attempts = int(read_state(run).get("attempts", 0)) + 1
     started = time.time()
     write_state(run, status="running", host=socket.gethostname(), pid=os.getpid(), attempts=attempts, started=started,
                 resumed_from=str(checkpoint) if checkpoint else None, trial=trial.to_dict())  # fmt: skip

@@ -1,0 +1,148 @@
+"""sb3-omnet sweep: grid expansion, and real local Ray sweeps (idempotent, resumable, failures reported)."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from sb3_omnet.sweeps.grid import GRIDS_DIR, GridError, expand, load_grid
+
+
+def test_expand_grid_labels_folders_and_policy_kwargs():
+    grid = {
+        "envs": ["Pendulum-v1"],
+        "seeds": 2,
+        "n_timesteps": 1000,
+        "experiments": [
+            {"algos": ["sac", "omnet"]},
+            {"algos": ["omnet"], "label": "omnet-s{sparsity}", "axes": {"policy_kwargs.sparsity": [0.3, 0.7]}},
+        ],
+    }
+    trials = expand(grid)
+    assert len(trials) == 2 * 2 + 2 * 2
+    assert [t.seed for t in trials[:4]] == [0, 0, 0, 0]  # seed-major: early results cover every configuration
+    names = {t.name for t in trials}
+    assert "omnet-s0.3/omnet/Pendulum-v1_1" in names and "sac/sac/Pendulum-v1_2" in names
+    sparse = next(t for t in trials if t.label == "omnet-s0.3")
+    params = dict(p.split(":", 1) for p in sparse.hyperparams)
+    policy_kwargs = eval(params["policy_kwargs"])
+    # merged into the preset policy kwargs of omnet on Pendulum-v1, not replacing them
+    assert policy_kwargs == {"n_subnets": 5, "sparsity": 0.3, "layer_norm": True, "net_arch": [256, 256]}
+    argv = sparse.train_argv("root")
+    assert argv[argv.index("--run-folder") + 1] == str(Path("root/omnet-s0.3/omnet/Pendulum-v1_1"))
+    assert argv[argv.index("-n") + 1] == "1000" and argv[argv.index("--seed") + 1] == "0"
+
+
+@pytest.mark.parametrize(
+    ("grid", "message"),
+    [
+        ({"algos": ["ppo"], "envs": ["Pendulum-v1"]}, "unknown algorithm 'ppo'"),
+        ({"algos": ["omnet"], "envs": ["Nope-v0"]}, "unknown environment 'Nope-v0'"),
+        ({"algos": ["omnet"], "envs": ["Pendulum-v1"], "seeds": 0}, "seeds"),
+        ({"algos": ["omnet"], "envs": ["Pendulum-v1"], "seeds": [1, 1]}, "seeds"),
+        ({"algos": ["omnet"], "envs": ["Pendulum-v1"], "hyperparams": {"sparsity": 0.3}}, "not accepted by omnet"),
+        ({"algos": ["omnet"], "envs": ["Pendulum-v1"], "colour": 1}, "unknown grid key"),
+        ({"algos": ["omnet"], "envs": ["Pendulum-v1"], "train_args": "--seed 3"}, "--seed is set by the grid"),
+        ({"experiments": [{"algos": ["omnet"], "envs": ["Pendulum-v1"]}, {"algos": ["omnet"], "envs": ["Pendulum-v1"]}]},
+         "share the run folder"),
+    ],
+)  # fmt: skip
+def test_bad_grids_name_the_problem(grid, message):
+    with pytest.raises(GridError, match=message):
+        expand(grid)
+
+
+def test_shipped_grids_expand():
+    sizes = {path.stem: len(expand(load_grid(path.stem))) for path in GRIDS_DIR.glob("*.yml")}
+    assert sizes["main"] == 6 * 4 * 10  # the paper's Figure 3: 6 algorithms x 4 envs x 10 seeds
+    assert sizes["subnets"] == 6 * 4 * 10  # 2, 3, 4, 5, 8 and infinitely many subnets
+    assert sizes["sparsity"] == 5 * 4 * 10 and sizes["maze"] == 2 * 10 and sizes["noise"] == 2 * 5 * 10
+    infinite = [t for t in expand(load_grid("subnets")) if t.label == "omnet-subnetsNone"]
+    assert infinite and all("'n_subnets': None" in t.hyperparams[0] for t in infinite)
+
+
+def _sweep(*args: str, timeout: float = 600) -> subprocess.CompletedProcess:
+    command = [sys.executable, "-m", "sb3_omnet", "sweep", *args, "--no-progress", "--num-cpus", "2"]
+    return subprocess.run(command, capture_output=True, text=True, timeout=timeout)
+
+
+TINY = "--eval-freq 150 --eval-episodes 2"
+
+
+def test_local_sweep_is_idempotent_and_reports_a_failing_trial(tmp_path):
+    grid = {
+        "envs": ["Pendulum-v1"],
+        "seeds": 2,
+        "n_timesteps": 300,
+        "train_args": TINY,
+        "hyperparams": {"learning_starts": 100},
+        "experiments": [
+            {"algos": ["sac", "omnet"]},
+            {"algos": ["omnet"], "label": "broken", "seeds": [0], "hyperparams": {"policy_kwargs.sparsity": 1.5}},
+        ],
+    }
+    path = tmp_path / "grid.yml"
+    path.write_text(yaml.safe_dump(grid))
+    folder = tmp_path / "sweep"
+    first = _sweep(str(path), "-f", str(folder), "--max-retries", "1")
+    assert first.returncode == 1, first.stderr
+    assert "4 done, 0 running, 0 interrupted, 1 failed, 0 pending (of 5 trials)" in first.stdout
+    broken = json.loads((folder / "broken/omnet/Pendulum-v1_1/trial.json").read_text())
+    assert broken["status"] == "failed" and broken["attempts"] == 2  # the first attempt and one retry
+    assert "sparsity" in (folder / "broken/omnet/Pendulum-v1_1/train.log").read_text()
+    for run in ("sac/sac/Pendulum-v1_1", "sac/sac/Pendulum-v1_2", "omnet/omnet/Pendulum-v1_1", "omnet/omnet/Pendulum-v1_2"):
+        with np.load(folder / run / "evaluations.npz") as data:
+            assert list(data["timesteps"]) == [150, 300]  # the same run folder layout as sb3-omnet train
+        assert (folder / run / "Pendulum-v1.zip").is_file()
+        assert json.loads((folder / run / "trial.json").read_text())["status"] == "done"
+    stamps = {run: (run / "trial.json").stat().st_mtime_ns for run in folder.glob("*/*/Pendulum-v1_*")}
+
+    # the same sweep without the broken experiment: nothing to run, no Ray started, nothing rewritten
+    grid["experiments"] = grid["experiments"][:1]
+    path.write_text(yaml.safe_dump(grid))
+    second = _sweep(str(path), "-f", str(folder))
+    assert second.returncode == 0, second.stderr
+    assert "4 done" in second.stdout and "Started a local Ray" not in second.stderr
+    assert all(run.joinpath("trial.json").stat().st_mtime_ns == stamp for run, stamp in stamps.items())
+
+    status = subprocess.run([sys.executable, "-m", "sb3_omnet", "sweep-status", str(folder)], capture_output=True, text=True)
+    assert "4 done, 0 running, 0 interrupted, 0 failed, 0 pending (of 4 trials)" in status.stdout
+
+
+def test_a_killed_sweep_continues_its_trial_from_the_checkpoint(tmp_path):
+    folder = tmp_path / "sweep"
+    args = ["--algos", "omnet", "--envs", "Pendulum-v1", "-n", "1200", "--set", "learning_starts=100", "--set",
+            "gradient_steps=2", "--train-args", "--save-freq 200 --eval-freq 600 --eval-episodes 2", "-f", str(folder)]  # fmt: skip
+    command = [sys.executable, "-m", "sb3_omnet", "sweep", *args, "--no-progress", "--num-cpus", "1"]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    run = folder / "omnet/omnet/Pendulum-v1_1"
+    deadline = time.time() + 300
+    while not list(run.glob("rl_model_replay_buffer_*_steps.pkl")) and time.time() < deadline:
+        time.sleep(0.5)
+    assert list(run.glob("rl_model_replay_buffer_*_steps.pkl")), "no checkpoint within 300 s"
+    os.killpg(process.pid, signal.SIGKILL)  # the driver and its local Ray: the trial's worker goes with them
+    process.wait()
+    deadline = time.time() + 30
+    while time.time() < deadline and "interrupted" not in _status(folder):
+        time.sleep(0.5)
+    assert "1 interrupted" in _status(folder)
+
+    again = _sweep(*args)
+    assert again.returncode == 0, again.stderr
+    log = (run / "train.log").read_text()
+    assert "=== attempt 2" in log and "--resume" in log.split("=== attempt 2")[1].splitlines()[0]
+    assert "Resuming at step" in log
+    with np.load(run / "evaluations.npz") as data:
+        assert list(data["timesteps"]) == [600, 1200]
+
+
+def _status(folder: Path) -> str:
+    command = [sys.executable, "-m", "sb3_omnet", "sweep-status", str(folder)]
+    return subprocess.run(command, capture_output=True, text=True).stdout

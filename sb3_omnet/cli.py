@@ -15,6 +15,13 @@ package's algorithms registered and its hyperparameter files as the default conf
     sb3-omnet sweep --algos omnet sac20 --envs Hopper-v4 --seeds 0 1 -n 30000 --axis policy_kwargs.sparsity=0.3,0.7
     sb3-omnet sweep-status sweeps/main
 
+``plot``, ``maze-visitation`` and ``trajectories`` draw the paper's figures from run folders (PNG and PDF, with the
+numbers behind them in markdown and JSON)::
+
+    sb3-omnet plot sweeps/main -o figures/main
+    sb3-omnet maze-visitation sweeps/maze -o figures/maze --steps 100 500 1000
+    sb3-omnet trajectories sweeps/maze/omnet/omnet/PointMaze2D-v0_1 -o figures/maze
+
 Errors in what is asked (unknown algorithm or env, malformed hyperparameter file, a hyperparameter the
 algorithm does not accept, a bad value) print one line and exit with code 2.
 """
@@ -33,7 +40,7 @@ import sb3_omnet  # registers this package's environments
 from sb3_omnet.common.checkpoints import latest_checkpoint
 from sb3_omnet.presets import HYPERPARAMS_DIR
 
-COMMANDS = ("train", "enjoy", "record-video", "sweep", "sweep-status")
+COMMANDS = ("train", "enjoy", "record-video", "sweep", "sweep-status", "plot", "maze-visitation", "trajectories")
 
 
 def _fail(command: str, message: str) -> None:
@@ -288,7 +295,13 @@ def main(argv: Sequence[str] | None = None) -> None:
         print(f"commands: {', '.join(COMMANDS)}; 'sb3-omnet COMMAND --help' lists a command's options")
         raise SystemExit(0 if argv else 2)
     command, rest = argv[0], argv[1:]
-    handlers = {"train": train, "enjoy": enjoy, "record-video": record_video, "sweep": sweep, "sweep-status": sweep_status}
+    from sb3_omnet.analysis import commands
+
+    handlers = {"train": train, "enjoy": enjoy, "record-video": record_video, "sweep": sweep, "sweep-status": sweep_status,
+                "plot": commands.plot, "maze-visitation": commands.maze_visitation, "trajectories": commands.trajectories}  # fmt: skip
     if command not in handlers:
         _fail(command, f"unknown command (allowed: {', '.join(COMMANDS)})")
-    handlers[command](rest)
+    try:
+        handlers[command](rest)
+    except commands.CommandError as error:
+        _fail(command, str(error))

@@ -1,0 +1,197 @@
+"""
+``sb3-omnet plot``, ``sb3-omnet maze-visitation`` and ``sb3-omnet trajectories``: the paper's figures and the
+numbers behind them from run folders. Each writes PNG and PDF figures, a markdown summary and a JSON file.
+"""
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sb3_omnet.analysis.runs import Run, find_runs, group_runs
+
+
+class CommandError(ValueError):
+    """A bad argument or input folder of an analysis command: reported in one line, exit code 2."""
+
+
+def _runs(folder: str, labels: list[str] | None, env: str | None = None) -> list[Run]:
+    try:
+        runs = find_runs(folder)
+    except ValueError as error:
+        raise CommandError(str(error)) from None
+    if labels:
+        unknown = sorted(set(labels) - {r.label for r in runs})
+        if unknown:
+            raise CommandError(f"no runs labelled {unknown} in {folder} (found: {sorted({r.label for r in runs})})")
+        runs = [r for r in runs if r.label in labels]
+    if env is not None:
+        runs = [r for r in runs if r.env == env]
+        if not runs:
+            raise CommandError(f"{folder}: no {env} runs")
+    return runs
+
+
+def _write(out: Path, name: str, markdown: str, data: dict[str, Any]) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    (out / f"{name}.md").write_text(markdown + "\n")
+    (out / f"{name}.json").write_text(json.dumps(data, indent=1, default=float) + "\n")
+
+
+def plot(argv: list[str]) -> None:
+    """``sb3-omnet plot RUNS -o OUT``: learning curves, normalized scores, FLOPs scatter, value bias."""
+    from sb3_omnet.analysis import figures
+    from sb3_omnet.analysis.flops import flops_of_preset, flops_of_saved_model
+
+    parser = argparse.ArgumentParser(prog="sb3-omnet plot", description="The paper's result figures from run folders.")
+    parser.add_argument("folder", help="a folder of runs (sb3-omnet train -f, or a sweep folder)")
+    parser.add_argument("-o", "--out", default=None, help="output folder (default: <folder>/figures)")
+    parser.add_argument("--labels", nargs="+", help="only these labels (default: all)")
+    parser.add_argument("--last-steps", type=int, default=50_000, help="window of the normalized score (paper: 50K)")
+    parser.add_argument("--steps", nargs="+", type=int, help="env steps of the returns table (default: all)")
+    parser.add_argument("--no-flops", action="store_true", help="skip the FLOPs count and scatter")
+    args = parser.parse_args(argv)
+    if args.last_steps < 1:
+        raise CommandError(f"--last-steps {args.last_steps}: must be >= 1")
+    runs = _runs(args.folder, args.labels)
+    out = Path(args.out or Path(args.folder) / "figures")
+    groups = group_runs(runs)
+    written = figures.plot_learning_curves(groups, out)
+    table = figures.normalized_scores(groups, args.last_steps)
+    curves = figures.plot_normalized_curves(groups, out, args.last_steps)
+    written += curves or []
+    flops: dict[str, float] = {}
+    if not args.no_flops:  # each label's FLOPs per iteration relative to REDQ's on the same env, averaged over envs
+        redq = {env: flops_of_preset("redq", env) for env in sorted({r.env for r in runs})}
+        ratios: dict[str, list[float]] = {}
+        for (label, env), group in groups.items():
+            model = _model_file(group[0])
+            if model is not None:
+                ratios.setdefault(label, []).append(flops_of_saved_model(model, group[0].algo) / redq[env])
+        flops = {label: float(np.mean(values)) for label, values in ratios.items()}
+        if flops and all(np.isfinite(table[label]["mean"]) for label in flops):
+            written += figures.plot_flops_scatter(table, flops, out)
+    written += figures.plot_value_bias(runs, out) or []
+    markdown = "\n\n".join([
+        f"Runs: {args.folder} ({len(runs)} runs)",
+        figures.scores_markdown(table, args.last_steps, flops or None),
+        "Evaluation returns:",
+        figures.returns_markdown(groups, args.steps),
+    ])  # fmt: skip
+    if curves is None:
+        markdown += "\n\nThe normalized score is not defined here (a best average return <= 0): no normalized-score curves."
+    data = {"normalized_scores": table, "flops_vs_redq": flops, "runs": [str(r.path) for r in runs]}
+    _write(out, "summary", markdown, data)
+    print(markdown)
+    print(f"wrote {', '.join(str(p) for p in written)} and {out / 'summary.md'}, {out / 'summary.json'}")
+
+
+def _model_file(run: Run) -> Path | None:
+    for candidate in (run.path / f"{run.env}.zip", *sorted(run.path.glob("rl_model_*_steps.zip")), run.path / "best_model.zip"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def maze_visitation(argv: list[str]) -> None:
+    """``sb3-omnet maze-visitation RUNS -o OUT``: visitation maps and visited-cell fractions, success rates."""
+    from sb3_omnet.analysis import maze_maps
+    from sb3_omnet.analysis.visitation import POSITIONS_FILE
+
+    parser = argparse.ArgumentParser(prog="sb3-omnet maze-visitation", description="Visitation maps of maze runs.")
+    parser.add_argument("folder", help="a folder of PointMaze2D-v0 runs that recorded positions.npz")
+    parser.add_argument("-o", "--out", default=None, help="output folder (default: <folder>/figures)")
+    parser.add_argument("--steps", nargs="+", type=int, default=[100, 500, 1000], help="K: env steps after the warm-up")
+    parser.add_argument("--bins", type=int, default=30, help="grid cells per side")
+    parser.add_argument("--labels", nargs="+", help="only these labels, in this order (default: all)")
+    args = parser.parse_args(argv)
+    if args.bins < 1 or min(args.steps) < 1:
+        raise CommandError("--bins and --steps must be >= 1")
+    runs = _runs(args.folder, args.labels, env="PointMaze2D-v0")
+    recorded = [r for r in runs if (r.path / POSITIONS_FILE).is_file()]
+    if not recorded:
+        raise CommandError(f"{args.folder}: no maze run recorded {POSITIONS_FILE} (the PositionRecorder callback)")
+    complete, skipped = [], []
+    for run in recorded:
+        with np.load(run.path / POSITIONS_FILE) as data:
+            enough = data["timesteps"].size and data["timesteps"].max() >= int(data["learning_starts"]) + max(args.steps)
+        (complete if enough else skipped).append(run)
+    if not complete:
+        raise CommandError(f"{args.folder}: no run has {max(args.steps)} env steps after its warm-up yet")
+    order = args.labels or sorted({r.label for r in complete})
+    groups = {key: group for key, group in group_runs(complete).items() if key[0] in order}
+    groups = dict(sorted(groups.items(), key=lambda item: order.index(item[0][0])))
+    out = Path(args.out or Path(args.folder) / "figures")
+    maps = maze_maps.visitation(groups, args.steps, args.bins)
+    rates = maze_maps.success_rates(group_runs(runs))
+    written = maze_maps.plot_visitation(maps, out) + maze_maps.plot_success(rates, out)
+    lines = [f"Fraction of the {args.bins}x{args.bins} cells visited in the first K env steps after the warm-up "
+             "(mean ± std across seeds; per seed in brackets)", "",
+             "| label | seeds | " + " | ".join(f"K = {k}" for k in args.steps) + " |", "|---|---|" + "---|" * len(args.steps)]  # fmt: skip
+    for label, per_k in maps.items():
+        cells = [f"{e['mean']:.3f} ± {e['std']:.3f} [{', '.join(f'{f:.3f}' for f in e['fractions'])}]" for e in per_k.values()]
+        lines.append(f"| {label} | {next(iter(per_k.values()))['seeds']} | " + " | ".join(cells) + " |")
+    every_step = sorted({int(s) for steps, _ in rates.values() for s in steps})
+    lines += ["", "Success rate of the deterministic evaluations (mean across seeds) at each evaluation step:", "",
+              "| label | seeds | " + " | ".join(str(s) for s in every_step) + " |", "|---|---|" + "---|" * len(every_step)]  # fmt: skip
+    for label, (steps, values) in rates.items():
+        at = dict(zip(steps.tolist(), values.mean(axis=0)))
+        lines.append(f"| {label} | {len(values)} | " + " | ".join(f"{at[s]:.2f}" if s in at else "-" for s in every_step) + " |")
+    if skipped:
+        lines += ["", f"Skipped (fewer than {max(args.steps)} steps after the warm-up): {', '.join(str(r.path) for r in skipped)}"]
+    markdown = "\n".join(lines)
+    data = {label: {str(k): {key: e[key] for key in ("fractions", "mean", "std", "seeds")} for k, e in per_k.items()}
+            for label, per_k in maps.items()}  # fmt: skip
+    data_all = {"visited_fraction": data, "success_rate": {label: {"steps": s.tolist(), "per_seed": v.tolist()}
+                                                           for label, (s, v) in rates.items()}}  # fmt: skip
+    _write(out, "visitation", markdown, data_all)
+    print(markdown)
+    print(f"wrote {', '.join(str(p) for p in written)} and {out / 'visitation.md'}, {out / 'visitation.json'}")
+
+
+def trajectories(argv: list[str]) -> None:
+    """``sb3-omnet trajectories RUN -o OUT``: each actor subnet's deterministic path at saved checkpoints."""
+    import sb3_omnet
+    from sb3_omnet.analysis import maze_maps
+
+    parser = argparse.ArgumentParser(prog="sb3-omnet trajectories", description="Per-subnet paths of a maze run.")
+    parser.add_argument("run", help="a PointMaze2D-v0 run folder with checkpoints (rl_model_<N>_steps.zip)")
+    parser.add_argument("-o", "--out", default=None, help="output folder (default: <run>/figures)")
+    parser.add_argument("--grad-steps", nargs="+", type=int, help="gradient steps to show (nearest checkpoints; default: 4 spread)")
+    args = parser.parse_args(argv)
+    run = Path(args.run)
+    if not (run / "evaluations.npz").is_file() and not list(run.glob("*.zip")):
+        raise CommandError(f"{run}: not a run folder (no evaluations.npz or model zip)")
+    algo = run.parent.name
+    if algo not in sb3_omnet.ALGORITHMS:
+        raise CommandError(f"{run}: its parent folder {algo!r} is not an algorithm of this package")
+    models = [(path, sb3_omnet.ALGORITHMS[algo].load(path, device="cpu")) for path in maze_maps.checkpoints_of(run)]
+    if not models:
+        raise CommandError(f"{run}: no checkpoints (train with --save-freq) and no final model")
+    by_updates = {int(model._n_updates): (path, model) for path, model in models}
+    updates = sorted(by_updates)
+    if args.grad_steps:
+        chosen = sorted({min(updates, key=lambda u: abs(u - wanted)) for wanted in args.grad_steps})
+    else:
+        chosen = sorted({updates[int(i)] for i in np.linspace(0, len(updates) - 1, min(4, len(updates)))})
+    panels, data = [], {}
+    for grad_steps in chosen:
+        path, model = by_updates[grad_steps]
+        paths = maze_maps.subnet_paths(model)
+        panels.append((f"{grad_steps} gradient steps\n(env step {model.num_timesteps})", paths))
+        data[str(grad_steps)] = {"checkpoint": str(path), "env_step": int(model.num_timesteps), "paths": paths.tolist()}
+    out = Path(args.out or run / "figures")
+    written = maze_maps.plot_trajectories(panels, out)
+    ends = ["| gradient steps | env step | subnets at the goal | final positions |", "|---|---|---|---|"]
+    from sb3_omnet.envs.maze import GOAL, GOAL_RADIUS
+
+    for grad_steps, entry in data.items():
+        final = np.array(entry["paths"])[:, -1]
+        reached = int((np.linalg.norm(final - np.array(GOAL), axis=1) < GOAL_RADIUS).sum())
+        positions = "; ".join(f"({x:.2f}, {y:.2f})" for x, y in final)
+        ends.append(f"| {grad_steps} | {entry['env_step']} | {reached} of {len(final)} | {positions} |")
+    _write(out, "trajectories", "\n".join(ends), data)
+    print("\n".join(ends))
+    print(f"wrote {', '.join(str(p) for p in written)}")

@@ -1,0 +1,194 @@
+"""
+The paper's result figures from run folders (Figures 3, 4 and 9 and the value-bias figure): learning curves with
+bootstrap confidence bands across seeds, the normalized score, the FLOPs-vs-score scatter, normalized-score
+curves (the ablations) and value-bias curves. Each figure is written as PNG and PDF.
+"""
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+
+from sb3_omnet.analysis.runs import Run, bootstrap_ci, common_curve, group_runs  # noqa: E402
+
+Groups = dict[tuple[str, str], list[Run]]
+
+
+def save_figure(fig: Figure, out: str | Path, name: str) -> list[Path]:
+    """Write ``fig`` as ``<out>/<name>.png`` and ``.pdf``; :return: the two paths"""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = [out / f"{name}.png", out / f"{name}.pdf"]
+    for path in paths:
+        fig.savefig(path, dpi=150, bbox_inches="tight")
+    plt.close(fig)
+    return paths
+
+
+def _panels(envs: list[str]) -> tuple[Figure, np.ndarray]:
+    columns = min(len(envs), 4)
+    rows = -(-len(envs) // columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.3 * rows), squeeze=False)
+    for ax in axes.flat[len(envs) :]:
+        ax.set_visible(False)
+    return fig, axes.flat
+
+
+def _band(ax: plt.Axes, steps: np.ndarray, values: np.ndarray, label: str) -> None:
+    mean = values.mean(axis=0)
+    marker = "o" if len(steps) <= 20 else None  # single or sparse evaluations stay visible
+    line = ax.plot(steps, mean, marker=marker, markersize=3, label=f"{label} ({len(values)} seed{'s' * (len(values) > 1)})")[0]
+    if len(values) > 1:
+        low, high = bootstrap_ci(values)
+        ax.fill_between(steps, low, high, color=line.get_color(), alpha=0.2, linewidth=0)
+
+
+def plot_learning_curves(groups: Groups, out: str | Path) -> list[Path]:
+    """One panel per env, one line per label: the mean evaluation return across seeds, with a bootstrap CI band."""
+    envs = sorted({env for _, env in groups})
+    fig, axes = _panels(envs)
+    for ax, env in zip(axes, envs):
+        for (label, group_env), runs in groups.items():
+            if group_env == env:
+                _band(ax, *common_curve(runs), label)
+        ax.set(title=env, xlabel="env steps", ylabel="evaluation return")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle("Learning curves: mean across seeds, 95% bootstrap CI of the mean", fontsize=10, y=1.02)
+    return save_figure(fig, out, "learning_curves")
+
+
+def seed_scores(runs: list[Run], last_steps: int) -> np.ndarray:
+    """:return: per run, the mean evaluation return over its evaluations in the last ``last_steps`` env steps"""
+    steps, values = common_curve(runs)
+    window = steps > steps.max() - last_steps
+    return values[:, window].mean(axis=1)
+
+
+def normalized_scores(groups: Groups, last_steps: int) -> dict[str, dict]:
+    """
+    The paper's normalized score: per (label, env) the average evaluation return over the last ``last_steps`` env
+    steps, averaged over seeds, divided by the best such average among the labels on that env; then averaged over
+    envs. It is defined where the best average is positive (the MuJoCo and maze returns); elsewhere it is NaN.
+
+    :return: per label: ``raw`` and ``normalized`` per env, ``seeds`` per env, and ``mean`` (over envs)
+    """
+    raw = {key: float(seed_scores(runs, last_steps).mean()) for key, runs in groups.items()}
+    best: dict[str, float] = {}
+    for (_, env), score in raw.items():
+        best[env] = max(best.get(env, -np.inf), score)
+    table: dict[str, dict] = {}
+    for (label, env), score in raw.items():
+        entry = table.setdefault(label, {"raw": {}, "normalized": {}, "seeds": {}})
+        entry["raw"][env] = score
+        entry["normalized"][env] = score / best[env] if best[env] > 0 else float("nan")
+        entry["seeds"][env] = len(groups[(label, env)])
+    for entry in table.values():
+        entry["mean"] = float(np.mean(list(entry["normalized"].values())))
+    return table
+
+
+def plot_normalized_curves(groups: Groups, out: str | Path, last_steps: int) -> list[Path] | None:
+    """The ablation figure: per label, the evaluation return normalized per env (by the best final average, as in
+    :func:`normalized_scores`) and averaged over envs, over env steps; ``None`` where the score is not defined."""
+    table = normalized_scores(groups, last_steps)
+    best = {env: max(t["raw"][env] for t in table.values() if env in t["raw"]) for _, env in groups}
+    if any(b <= 0 for b in best.values()):
+        return None
+    fig, ax = plt.subplots(figsize=(5.5, 3.8))
+    for label in table:
+        curves = []
+        for (group_label, env), runs in groups.items():
+            if group_label == label:
+                steps, values = common_curve(runs)
+                curves.append((steps, values / best[env]))
+        shared = curves[0][0]
+        for steps, _ in curves[1:]:
+            shared = np.intersect1d(shared, steps)
+        per_seed = [values[:, np.searchsorted(steps, shared)] for steps, values in curves]
+        seeds = min(len(v) for v in per_seed)
+        _band(ax, shared, np.mean([v[:seeds] for v in per_seed], axis=0), label)
+    ax.set(xlabel="env steps", ylabel="normalized score", title=f"Normalized score over {len(best)} env(s)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    return save_figure(fig, out, "normalized_score_curves")
+
+
+def plot_flops_scatter(table: dict[str, dict], flops_vs_redq: dict[str, float], out: str | Path) -> list[Path]:
+    """The efficiency scatter: training FLOPs per iteration relative to REDQ against the normalized score."""
+    fig, ax = plt.subplots(figsize=(5.0, 3.8))
+    for label, ratio in flops_vs_redq.items():
+        score = table[label]["mean"]
+        ax.scatter([ratio], [score], s=40)
+        ax.annotate(label, (ratio, score), textcoords="offset points", xytext=(4, 4), fontsize=8)
+    ax.set(xlabel="training FLOPs per iteration / REDQ's (torch.utils.flop_counter)", ylabel="normalized score")
+    ax.set_xscale("log")
+    ax.grid(alpha=0.3)
+    return save_figure(fig, out, "flops_vs_score")
+
+
+def plot_value_bias(runs: list[Run], out: str | Path) -> list[Path] | None:
+    """Value-bias curves (``value_bias.npz`` of each run): the normalized bias over env steps, mean across seeds
+    with a bootstrap CI band, one panel per env; ``None`` when no run measured it."""
+    groups = group_runs([run for run in runs if (run.path / "value_bias.npz").is_file()])
+    if not groups:
+        return None
+    envs = sorted({env for _, env in groups})
+    fig, axes = _panels(envs)
+    for ax, env in zip(axes, envs):
+        for (label, group_env), group in groups.items():
+            if group_env != env:
+                continue
+            loaded = [np.load(run.path / "value_bias.npz") for run in group]
+            steps = loaded[0]["timesteps"]
+            for data in loaded[1:]:
+                steps = np.intersect1d(steps, data["timesteps"])
+            values = np.array([d["normalized_mean"][np.searchsorted(d["timesteps"], steps)] for d in loaded])
+            _band(ax, steps, values, label)
+        ax.axhline(0.0, color="black", linewidth=0.8)
+        ax.set(title=env, xlabel="env steps", ylabel="normalized value bias (Q - G) / |mean G|")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    return save_figure(fig, out, "value_bias")
+
+
+def scores_markdown(table: dict[str, dict], last_steps: int, flops_vs_redq: dict[str, float] | None = None) -> str:
+    """:return: the normalized-score table (and FLOPs ratios) as markdown"""
+    envs = sorted({env for entry in table.values() for env in entry["raw"]})
+    header = ["label", *[f"{env} (raw / normalized, seeds)" for env in envs], "normalized score"]
+    if flops_vs_redq:
+        header.append("FLOPs / REDQ")
+    lines = [f"Average evaluation return over the last {last_steps} env steps, mean over seeds; normalized by the best "
+             "label on each env, then averaged over envs.", "", "| " + " | ".join(header) + " |",
+             "|" + "---|" * len(header)]  # fmt: skip
+    for label, entry in sorted(table.items(), key=lambda item: -np.nan_to_num(item[1]["mean"], nan=-np.inf)):
+        cells = [label]
+        for env in envs:
+            if env in entry["raw"]:
+                cells.append(f"{entry['raw'][env]:.1f} / {entry['normalized'][env]:.2f}, {entry['seeds'][env]}")
+            else:
+                cells.append("-")
+        cells.append(f"{entry['mean']:.2f}")
+        if flops_vs_redq:
+            cells.append(f"{flops_vs_redq[label]:.2f}" if label in flops_vs_redq else "-")
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def returns_markdown(groups: Groups, steps: list[int] | None = None) -> str:
+    """:return: per label and env, the evaluation return (mean and std across seeds, per seed in brackets) at the
+    given env steps (default: every evaluation step the runs share) as markdown"""
+    lines = ["| label | env | env steps | return: mean ± std across seeds | per seed |", "|---|---|---|---|---|"]
+    for (label, env), runs in groups.items():
+        shared, values = common_curve(runs)
+        for step in steps or list(shared):
+            if step not in shared:
+                continue
+            column = values[:, list(shared).index(step)]
+            per_seed = ", ".join(f"{v:.1f}" for v in column)
+            lines.append(f"| {label} | {env} | {step} | {column.mean():.1f} ± {column.std():.1f} | {per_seed} |")
+    return "\n".join(lines)

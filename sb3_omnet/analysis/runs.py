@@ -1,0 +1,125 @@
+"""
+Run folders in rl_zoo3's log layout (``<root>/[<label>/]<algo>/<env>_<id>/evaluations.npz``), as ``sb3-omnet
+train`` and ``sb3-omnet sweep`` write them, read into :class:`Run` s grouped by label and env.
+"""
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+import sb3_omnet
+
+
+class _ArgsLoader(yaml.SafeLoader):
+    """Reads rl_zoo3's ``args.yml`` (an ``OrderedDict`` dump) without executing anything."""
+
+
+_ArgsLoader.add_constructor(
+    "tag:yaml.org,2002:python/object/apply:collections.OrderedDict",
+    lambda loader, node: dict(loader.construct_sequence(node.value[0], deep=True)),  # type: ignore[attr-defined]
+)
+
+
+@dataclass
+class Run:
+    """
+    One training run.
+
+    :param path: its folder
+    :param label: its group: the folders between the root and the algorithm's folder (``sb3-omnet sweep``'s
+        label), or the algorithm's name when there are none
+    :param algo: the algorithm (the folder's name under the label)
+    :param env: the env id
+    :param seed: the run's seed (from rl_zoo3's ``args.yml``), ``-1`` when unknown
+    :param timesteps: env steps of its evaluations, shape (n_evals,)
+    :param returns: each evaluation's episode returns, shape (n_evals, n_episodes)
+    """
+
+    path: Path
+    label: str
+    algo: str
+    env: str
+    seed: int
+    timesteps: np.ndarray = field(repr=False)
+    returns: np.ndarray = field(repr=False)
+
+    @property
+    def mean_returns(self) -> np.ndarray:
+        """:return: the mean return of each evaluation"""
+        return self.returns.mean(axis=1)
+
+
+def _seed(run: Path, env: str) -> int:
+    args = run / env / "args.yml"
+    if not args.is_file():
+        return -1
+    with open(args) as file:
+        data = yaml.load(file, Loader=_ArgsLoader)  # noqa: S506 (a loader that only builds dicts)
+    return int(data.get("seed", -1)) if isinstance(data, dict) and data.get("seed") is not None else -1
+
+
+def find_runs(root: str | Path) -> list[Run]:
+    """
+    :param root: a folder of runs (``sb3-omnet train -f`` or a sweep folder), searched recursively
+    :return: every run with evaluations under ``root``, sorted by label, env and seed
+    :raises ValueError: when ``root`` holds no run
+    """
+    root = Path(root)
+    if not root.is_dir():
+        raise ValueError(f"{root}: no such folder")
+    runs = []
+    for evaluations in sorted(root.rglob("evaluations.npz")):
+        folder = evaluations.parent
+        algo = folder.parent.name
+        env = folder.name.rsplit("_", 1)[0]
+        if algo not in sb3_omnet.ALGORITHMS or "_" not in folder.name:
+            continue  # not rl_zoo3's <algo>/<env>_<id> layout
+        parts = folder.parent.parent.relative_to(root).parts if folder.parent.parent != root else ()
+        with np.load(evaluations) as data:
+            timesteps, returns = np.asarray(data["timesteps"]), np.asarray(data["results"], dtype=np.float64)
+        if len(timesteps) == 0:
+            continue
+        label = "/".join(parts) if parts and parts != (".",) else algo
+        runs.append(Run(folder, label, algo, env, _seed(folder, env), timesteps, returns.reshape(len(timesteps), -1)))
+    if not runs:
+        raise ValueError(f"{root}: no runs (no <algo>/<env>_<id>/evaluations.npz below it)")
+    return sorted(runs, key=lambda r: (r.label, r.env, r.seed, str(r.path)))
+
+
+def group_runs(runs: list[Run]) -> dict[tuple[str, str], list[Run]]:
+    """:return: the runs by (label, env), in the order of ``runs``"""
+    groups: dict[tuple[str, str], list[Run]] = {}
+    for run in runs:
+        groups.setdefault((run.label, run.env), []).append(run)
+    return groups
+
+
+def common_curve(runs: list[Run]) -> tuple[np.ndarray, np.ndarray]:
+    """
+    :param runs: runs of one configuration (seeds)
+    :return: the evaluation steps every run has, and the mean returns there, shape (n_runs, n_steps)
+    """
+    steps = runs[0].timesteps
+    for run in runs[1:]:
+        steps = np.intersect1d(steps, run.timesteps)
+    values = np.array([run.mean_returns[np.searchsorted(run.timesteps, steps)] for run in runs])
+    return steps, values
+
+
+def bootstrap_ci(values: np.ndarray, level: float = 0.95, n_resamples: int = 2000, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Percentile bootstrap confidence interval of the mean over the first axis (seeds).
+
+    :param values: shape (n_seeds, ...)
+    :param level: confidence level
+    :param n_resamples: bootstrap resamples
+    :param seed: seed of the resampling (so figures are reproducible)
+    :return: lower and upper bounds, shape ``values.shape[1:]``
+    """
+    rng = np.random.default_rng(seed)
+    picks = rng.integers(0, len(values), size=(n_resamples, len(values)))
+    means = values[picks].mean(axis=1)
+    tail = (1 - level) / 2 * 100
+    return np.percentile(means, tail, axis=0), np.percentile(means, 100 - tail, axis=0)

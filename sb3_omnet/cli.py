@@ -259,8 +259,11 @@ def sweep(argv: list[str]) -> None:
         print("\n".join(f"{next(s for s, runs in by_state.items() if str(Path(folder) / t.name) in runs):12} {t.name}"
                         for t in trials))  # fmt: skip
         return
-    by_state = run_sweep(trials, folder, grid, args.address, args.num_cpus, args.cpus_per_trial, args.gpus_per_trial,
-                         args.max_retries, progress=not args.no_progress)  # fmt: skip
+    try:
+        by_state = run_sweep(trials, folder, grid, args.address, args.num_cpus, args.cpus_per_trial, args.gpus_per_trial,
+                             args.max_retries, progress=not args.no_progress)  # fmt: skip
+    except GridError as error:
+        _fail("sweep", str(error))
     print(format_summary(by_state))
     if by_state["failed"] or by_state["interrupted"]:
         raise SystemExit(1)

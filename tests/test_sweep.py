@@ -146,3 +146,25 @@ def test_a_killed_sweep_continues_its_trial_from_the_checkpoint(tmp_path):
 def _status(folder: Path) -> str:
     command = [sys.executable, "-m", "sb3_omnet", "sweep-status", str(folder)]
     return subprocess.run(command, capture_output=True, text=True).stdout
+
+
+def test_experiment_hyperparams_add_to_the_grids():
+    grid = {"algos": ["omnet"], "envs": ["Pendulum-v1"], "hyperparams": {"learning_starts": 100},
+            "experiments": [{"label": "dense", "hyperparams": {"policy_kwargs.subnet_actor": False}}]}  # fmt: skip
+    (trial,) = expand(grid)
+    assert trial.hyperparams[0] == "learning_starts:100" and "'subnet_actor': False" in trial.hyperparams[1]
+
+
+def test_a_finished_trial_with_other_settings_is_never_overwritten(tmp_path):
+    from sb3_omnet.sweeps.grid import Trial
+    from sb3_omnet.sweeps.runner import run_sweep
+    from sb3_omnet.sweeps.trials import trial_state, write_state
+
+    trial = Trial("omnet", "omnet", "Pendulum-v1", 0, 300, ("learning_starts:100",), ())
+    write_state(tmp_path / trial.name, status="done", trial=trial.to_dict())
+    (tmp_path / trial.name / "Pendulum-v1.zip").write_bytes(b"")
+    assert trial_state(tmp_path, trial) == "done"
+    other = Trial("omnet", "omnet", "Pendulum-v1", 0, 300, ("learning_starts:200",), ())
+    assert trial_state(tmp_path, other) == "changed"
+    with pytest.raises(GridError, match="hold runs with other settings"):
+        run_sweep([other], tmp_path, {})

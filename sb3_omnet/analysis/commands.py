@@ -64,12 +64,20 @@ def plot(argv: list[str]) -> None:
     written += curves or []
     flops: dict[str, float] = {}
     if not args.no_flops:  # each label's FLOPs per iteration relative to REDQ's on the same env, averaged over envs
-        redq = {env: flops_of_preset("redq", env) for env in sorted({r.env for r in runs})}
-        ratios: dict[str, list[float]] = {}
-        for (label, env), group in groups.items():
+        counted: dict[tuple[str, str], float] = {}
+        for key, group in groups.items():
             model = _model_file(group[0])
             if model is not None:
-                ratios.setdefault(label, []).append(flops_of_saved_model(model, group[0].algo) / redq[env])
+                counted[key] = flops_of_saved_model(model, group[0].algo)
+        redq: dict[str, float] = {}  # REDQ as run here (its first label), else REDQ with the paper's settings
+        for (label, env), value in counted.items():
+            if groups[(label, env)][0].algo == "redq":
+                redq.setdefault(env, value)
+        for env in {env for _, env in groups} - set(redq):
+            redq[env] = flops_of_preset("redq", env)
+        ratios: dict[str, list[float]] = {}
+        for (label, env), value in counted.items():
+            ratios.setdefault(label, []).append(value / redq[env])
         flops = {label: float(np.mean(values)) for label, values in ratios.items()}
         if flops and all(np.isfinite(table[label]["mean"]) for label in flops):
             written += figures.plot_flops_scatter(table, flops, out)

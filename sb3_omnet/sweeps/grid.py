@@ -13,7 +13,7 @@ A sweep's grid: algorithms x envs x seeds x hyperparameter axes, expanded into :
         axes: {policy_kwargs.sparsity: [0.1, 0.3, 0.7, 0.9]}
         hyperparams: {learning_starts: 5000}
 
-``axes`` are swept (their product), ``hyperparams`` are fixed; both name constructor arguments or, with a
+``axes`` are swept (their product), ``hyperparams`` are fixed (an experiment's are added to the grid's); both name constructor arguments or, with a
 ``policy_kwargs.`` prefix, policy kwargs, which are merged into the algorithm's preset policy kwargs for that env.
 A trial's run lives in ``<folder>/<label>/<algo>/<env>_<seed + 1>``: rl_zoo3's log layout with ``<folder>/<label>``
 as the log folder (rl_zoo3's experiment ids start at 1).
@@ -154,6 +154,8 @@ def expand(grid: dict[str, Any]) -> list[Trial]:
             extra = sorted(set(experiment) - EXPERIMENT_KEYS) if isinstance(experiment, dict) else experiment
             raise GridError(f"experiments[{number}]: unknown key(s) {extra} (allowed: {', '.join(sorted(EXPERIMENT_KEYS))})")
         merged = {key: grid[key] for key in EXPERIMENT_KEYS if key in grid} | experiment
+        if isinstance(grid.get("hyperparams"), dict) and isinstance(experiment.get("hyperparams"), dict):
+            merged["hyperparams"] = grid["hyperparams"] | experiment["hyperparams"]  # the experiment's add to the grid's
         trials += _expand_experiment(merged, f"experiments[{number}]")
     names = [t.name for t in trials]
     duplicates = sorted({n for n in names if names.count(n) > 1})

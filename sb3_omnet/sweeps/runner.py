@@ -12,7 +12,7 @@ from typing import Any
 
 import yaml
 
-from sb3_omnet.sweeps.grid import Trial
+from sb3_omnet.sweeps.grid import GridError, Trial
 from sb3_omnet.sweeps.trials import STATES, read_state, run_trial, trial_state, write_state
 
 GRID_COPY = "sweep.yml"
@@ -54,6 +54,10 @@ def run_sweep(
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     (folder / GRID_COPY).write_text(yaml.safe_dump({**grid, "folder": str(folder)}, sort_keys=False))
+    changed = [str(folder / t.name) for t in trials if trial_state(folder, t) == "changed"]
+    if changed:
+        raise GridError(f"{len(changed)} trial folder(s) hold runs with other settings, e.g. {changed[0]} (its trial.json): "
+                        "give these trials another label or folder, or delete those runs")  # fmt: skip
     todo = [t for t in trials if trial_state(folder, t) != "done"]
     if todo:
         if address is None:

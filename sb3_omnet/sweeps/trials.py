@@ -18,7 +18,7 @@ from sb3_omnet.sweeps.grid import Trial
 
 STATE_FILE = "trial.json"
 LOG_FILE = "train.log"
-STATES = ("done", "running", "interrupted", "failed", "pending")
+STATES = ("done", "running", "interrupted", "failed", "pending", "changed")
 
 
 class TrialFailed(RuntimeError):
@@ -53,11 +53,14 @@ def _alive(pid: int) -> bool:
 def trial_state(folder: str | Path, trial: Trial) -> str:
     """
     :return: ``"done"`` (finished: state file and final model present), ``"running"``, ``"interrupted"`` (it
-        started here and its process is gone), ``"failed"`` (its last attempt raised) or ``"pending"``
+        started here and its process is gone), ``"failed"`` (its last attempt raised), ``"pending"``, or
+        ``"changed"`` (its folder holds a run of other settings, which a sweep never overwrites)
     """
     run = Path(folder) / trial.name
     state = read_state(run)
     status = state.get("status", "pending")
+    if "trial" in state and state["trial"] != json.loads(json.dumps(trial.to_dict())):
+        return "changed"  # its folder holds a run of other settings
     if status == "done":
         return "done" if (run / f"{trial.env}.zip").is_file() else "interrupted"
     if status == "running" and state.get("host") == socket.gethostname() and not _alive(int(state.get("pid", 0))):

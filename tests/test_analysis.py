@@ -1,0 +1,155 @@
+"""The figure commands on small run folders: the files they write and the numbers behind them."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import sb3_omnet
+from sb3_omnet.analysis.figures import normalized_scores, seed_scores
+from sb3_omnet.analysis.maze_maps import subnet_paths
+from sb3_omnet.analysis.runs import bootstrap_ci, find_runs, group_runs
+from sb3_omnet.analysis.visitation import load_positions, visitation_counts, visited_fraction
+from sb3_omnet.cli import main
+from sb3_omnet.envs.maze import START, WALLS, first_wall_hit
+
+
+def _run(root: Path, label: str, algo: str, env: str, seed: int, returns: list[list[float]], step: int = 1000) -> Path:
+    """A run folder in rl_zoo3's layout, with the evaluations and the args.yml rl_zoo3 writes."""
+    folder = root / label / algo / f"{env}_{seed + 1}"
+    (folder / env).mkdir(parents=True)
+    timesteps = np.arange(1, len(returns) + 1) * step
+    np.savez(folder / "evaluations.npz", timesteps=timesteps, results=np.array(returns), ep_lengths=np.ones((len(returns), 2)))
+    (folder / env / "args.yml").write_text(
+        "!!python/object/apply:collections.OrderedDict\n- - - algo\n    - " + algo + "\n  - - seed\n    - " + str(seed) + "\n"
+    )
+    return folder
+
+
+def test_runs_are_found_by_label_and_scored_as_the_paper_does(tmp_path):
+    # env A: label "good" scores (10+30)/2=20 per seed on its last 2 evaluations, "bad" 10: normalized 1.0 and 0.5
+    for seed in (0, 1):
+        _run(tmp_path, "good", "omnet", "Hopper-v4", seed, [[0, 0], [10, 10], [30, 30]])
+        _run(tmp_path, "bad", "sac", "Hopper-v4", seed, [[0, 0], [5, 5], [15, 15]])
+    # env B: "bad" is the best there
+    _run(tmp_path, "good", "omnet", "Walker2d-v4", 0, [[1, 1], [2, 2], [3, 3]])
+    _run(tmp_path, "bad", "sac", "Walker2d-v4", 0, [[1, 1], [4, 4], [6, 6]])
+    runs = find_runs(tmp_path)
+    assert {(r.label, r.algo, r.env, r.seed) for r in runs} >= {("good", "omnet", "Hopper-v4", 1), ("bad", "sac", "Walker2d-v4", 0)}
+    groups = group_runs(runs)
+    assert seed_scores(groups[("good", "Hopper-v4")], last_steps=2000).tolist() == [20.0, 20.0]
+    table = normalized_scores(groups, last_steps=2000)
+    assert table["good"]["normalized"] == {"Hopper-v4": 1.0, "Walker2d-v4": pytest.approx(2.5 / 5.0)}
+    assert table["bad"]["normalized"] == {"Hopper-v4": 0.5, "Walker2d-v4": 1.0}
+    assert table["good"]["mean"] == pytest.approx(0.75) and table["bad"]["mean"] == pytest.approx(0.75)
+
+
+def test_negative_returns_have_no_normalized_score(tmp_path):
+    _run(tmp_path, "a", "omnet", "Pendulum-v1", 0, [[-300, -300], [-200, -200]])
+    table = normalized_scores(group_runs(find_runs(tmp_path)), last_steps=1000)
+    assert np.isnan(table["a"]["normalized"]["Pendulum-v1"]) and table["a"]["raw"]["Pendulum-v1"] == -200.0
+
+
+def test_bootstrap_ci_brackets_the_mean_and_narrows_with_more_seeds():
+    rng = np.random.default_rng(0)
+    few, many = rng.normal(size=(3, 1)), rng.normal(size=(300, 1))
+    for values in (few, many):
+        low, high = bootstrap_ci(values)
+        assert values.min() <= low[0] <= values.mean() <= high[0] <= values.max()
+    assert np.ptp(bootstrap_ci(many)) < np.ptp(bootstrap_ci(few))
+
+
+def test_plot_command_writes_figures_and_the_tables_behind_them(tmp_path, capsys):
+    for seed in (0, 1):
+        _run(tmp_path / "runs", "omnet", "omnet", "Pendulum-v1", seed, [[-900, -900], [-150 - seed, -150 - seed]])
+        _run(tmp_path / "runs", "sac", "sac", "Pendulum-v1", seed, [[-1300, -1300], [-500, -500]])
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), "--last-steps", "1000", "--no-flops"])
+    for name in ("learning_curves.png", "learning_curves.pdf", "summary.md", "summary.json"):
+        assert (tmp_path / "fig" / name).stat().st_size > 0
+    summary = (tmp_path / "fig" / "summary.md").read_text()
+    assert "| omnet | Pendulum-v1 | 2000 | -150.5 ± 0.5 | -150.0, -151.0 |" in summary
+    assert "| sac | Pendulum-v1 | 1000 | -1300.0 ± 0.0 |" in summary
+    data = json.loads((tmp_path / "fig" / "summary.json").read_text())
+    assert data["normalized_scores"]["omnet"]["raw"]["Pendulum-v1"] == -150.5
+
+
+def test_plot_flops_scatter_counts_the_saved_models(tmp_path):
+    root = tmp_path / "runs"
+    for label, algo in (("omnet", "omnet"), ("redq", "redq")):
+        folder = _run(root, label, algo, "Pendulum-v1", 0, [[10, 10], [20 if algo == "omnet" else 30] * 2])
+        model = sb3_omnet.ALGORITHMS[algo]("MlpPolicy", "Pendulum-v1", buffer_size=1000, seed=0)
+        model.save(folder / "Pendulum-v1.zip")
+    main(["plot", str(root), "-o", str(tmp_path / "fig"), "--last-steps", "1000"])
+    data = json.loads((tmp_path / "fig" / "summary.json").read_text())
+    assert data["flops_vs_redq"]["redq"] == pytest.approx(1.0)
+    assert 0.1 < data["flops_vs_redq"]["omnet"] < 0.35  # one critic against ten
+    assert data["normalized_scores"]["omnet"]["mean"] == pytest.approx(20 / 30)
+    assert (tmp_path / "fig" / "flops_vs_score.png").is_file() and (tmp_path / "fig" / "normalized_score_curves.pdf").is_file()
+
+
+def _maze_run(root: Path, label: str, seed: int, positions: np.ndarray, learning_starts: int) -> Path:
+    folder = _run(root, label, "omnet", "PointMaze2D-v0", seed, [[0.0] * 2, [100.0, 100.0]])
+    steps = np.arange(1, len(positions) + 1)
+    np.savez(folder / "positions.npz", positions=positions[:, None, :], timesteps=steps, learning_starts=learning_starts)
+    return folder
+
+
+def test_visitation_counts_only_the_first_k_steps_after_the_warm_up(tmp_path):
+    warm_up = np.full((10, 2), 0.99)  # the random warm-up: all in the top-right cell, excluded
+    walk = np.stack([np.linspace(0.01, 0.99, 30), np.full(30, 0.5)], axis=1)  # one row of the 30x30 grid
+    folder = _maze_run(tmp_path, "wide", 0, np.concatenate([warm_up, walk]), learning_starts=10)
+    assert len(load_positions(folder, 30)) == 30
+    assert visited_fraction(visitation_counts(load_positions(folder, 30))) == pytest.approx(30 / 900)
+    assert visited_fraction(visitation_counts(load_positions(folder, 15))) == pytest.approx(15 / 900)
+    with pytest.raises(ValueError, match="fewer than the warm-up"):
+        load_positions(folder, 31)
+
+
+def test_maze_visitation_command(tmp_path):
+    walk = np.stack([np.linspace(0.01, 0.99, 40), np.full(40, 0.5)], axis=1)
+    still = np.full((40, 2), 0.5)
+    for seed in (0, 1):
+        _maze_run(tmp_path / "runs", "wide", seed, walk, learning_starts=10)
+        _maze_run(tmp_path / "runs", "narrow", seed, still, learning_starts=10)
+    main(["maze-visitation", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), "--steps", "10", "30", "--labels", "wide", "narrow"])
+    assert (tmp_path / "fig" / "visitation.pdf").is_file() and (tmp_path / "fig" / "success_rate.png").is_file()
+    data = json.loads((tmp_path / "fig" / "visitation.json").read_text())
+    fractions = data["visited_fraction"]
+    assert fractions["wide"]["30"]["fractions"] == [pytest.approx(23 / 900)] * 2  # walk steps 11..40: x cells 7..29
+    assert fractions["narrow"]["30"]["mean"] == pytest.approx(1 / 900)
+    assert data["success_rate"]["wide"]["per_seed"] == [[0.0, 1.0], [0.0, 1.0]]
+
+
+def test_trajectories_command_draws_each_subnet_within_the_walls(tmp_path):
+    folder = tmp_path / "omnet" / "PointMaze2D-v0_1"
+    folder.mkdir(parents=True)
+    model = sb3_omnet.OMNetSAC("MlpPolicy", "PointMaze2D-v0", buffer_size=1000, seed=3)
+    model.save(folder / "rl_model_0_steps.zip")
+    paths = subnet_paths(model)
+    assert paths.shape == (5, 51, 2)
+    assert np.allclose(paths[:, 0], START)
+    assert len({tuple(np.round(p[-1], 4)) for p in paths}) == 5  # five subnets, five different paths
+    for path in paths:  # no step of any path passes through a wall
+        for a, b in zip(path[:-1], path[1:]):
+            assert first_wall_hit(a, (b - a) * 0.999, WALLS) == 1.0 or np.allclose(a, b)
+    main(["trajectories", str(folder), "-o", str(tmp_path / "fig")])
+    data = json.loads((tmp_path / "fig" / "trajectories.json").read_text())
+    assert list(data) == ["0"] and np.allclose(data["0"]["paths"], paths)
+    assert (tmp_path / "fig" / "trajectories.png").is_file()
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["plot", "/nonexistent"], "no such folder"),
+        (["maze-visitation", "."], "no runs"),
+        (["trajectories", "."], "not a run folder"),
+    ],
+)
+def test_bad_inputs_exit_with_one_line(argv, message, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as exit_info:
+        main(argv)
+    assert exit_info.value.code == 2
+    assert message in capsys.readouterr().err

@@ -185,10 +185,20 @@ def _sweep_parser() -> argparse.ArgumentParser:
     parser.add_argument("--envs", nargs="+", help="gymnasium env ids")
     parser.add_argument("--seeds", nargs="+", type=int, help="seeds (default: 0)")
     parser.add_argument("-n", "--n-timesteps", type=int, help="env steps per trial")
-    parser.add_argument("--axis", action="append", default=[], metavar="NAME=V1,V2",
-                        help="a hyperparameter axis (policy kwargs as policy_kwargs.NAME); repeat for a product")
-    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                        help="a fixed hyperparameter for every trial (policy kwargs as policy_kwargs.NAME)")
+    parser.add_argument(
+        "--axis",
+        action="append",
+        default=[],
+        metavar="NAME=V1,V2",
+        help="a hyperparameter axis (policy kwargs as policy_kwargs.NAME); repeat for a product",
+    )
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="a fixed hyperparameter for every trial (policy kwargs as policy_kwargs.NAME)",
+    )
     parser.add_argument("--train-args", help="further sb3-omnet train arguments, e.g. '--eval-freq 5000'")
     parser.add_argument("-f", "--folder", help="sweep folder (default: the grid's 'folder', else sweeps/<grid name>)")
     parser.add_argument("--address", help="address of a running Ray cluster (default: start a local Ray)")
@@ -224,7 +234,10 @@ def _sweep_grid(args: argparse.Namespace) -> tuple[dict, str]:
         for item in items:
             name, _, values = item.partition("=")
             if not name or not values:
-                _fail("sweep", f"{flag} {item!r}: use NAME=VALUE{',V2' if key == 'axes' else ''} (e.g. policy_kwargs.sparsity=0.3)")
+                _fail(
+                    "sweep",
+                    f"{flag} {item!r}: use NAME=VALUE{',V2' if key == 'axes' else ''} (e.g. policy_kwargs.sparsity=0.3)",
+                )
             try:
                 grid.setdefault(key, {})[name] = yaml.safe_load(f"[{values}]" if key == "axes" else values)
             except yaml.YAMLError:
@@ -301,7 +314,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     from sb3_omnet.analysis import commands
 
     handlers = {"train": train, "enjoy": enjoy, "record-video": record_video, "sweep": sweep, "sweep-status": sweep_status,
-                "plot": commands.plot, "maze-visitation": commands.maze_visitation, "trajectories": commands.trajectories}  # fmt: skip
+                "plot": commands.plot, "maze-visitation": commands.maze_visitation,
+                "trajectories": commands.trajectories}  # fmt: skip
     if command not in handlers:
         _fail(command, f"unknown command (allowed: {', '.join(COMMANDS)})")
     try:

@@ -1,5 +1,6 @@
 """The figure commands on small run folders: the files they write and the numbers behind them."""
 
+import itertools
 import json
 from pathlib import Path
 
@@ -36,7 +37,10 @@ def test_runs_are_found_by_label_and_scored_as_the_paper_does(tmp_path):
     _run(tmp_path, "good", "omnet", "Walker2d-v4", 0, [[1, 1], [2, 2], [3, 3]])
     _run(tmp_path, "bad", "sac", "Walker2d-v4", 0, [[1, 1], [4, 4], [6, 6]])
     runs = find_runs(tmp_path)
-    assert {(r.label, r.algo, r.env, r.seed) for r in runs} >= {("good", "omnet", "Hopper-v4", 1), ("bad", "sac", "Walker2d-v4", 0)}
+    assert {(r.label, r.algo, r.env, r.seed) for r in runs} >= {
+        ("good", "omnet", "Hopper-v4", 1),
+        ("bad", "sac", "Walker2d-v4", 0),
+    }
     groups = group_runs(runs)
     assert seed_scores(groups[("good", "Hopper-v4")], last_steps=2000).tolist() == [20.0, 20.0]
     table = normalized_scores(groups, last_steps=2000)
@@ -112,7 +116,20 @@ def test_maze_visitation_command(tmp_path):
     for seed in (0, 1):
         _maze_run(tmp_path / "runs", "wide", seed, walk, learning_starts=10)
         _maze_run(tmp_path / "runs", "narrow", seed, still, learning_starts=10)
-    main(["maze-visitation", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), "--steps", "10", "30", "--labels", "wide", "narrow"])
+    main(
+        [
+            "maze-visitation",
+            str(tmp_path / "runs"),
+            "-o",
+            str(tmp_path / "fig"),
+            "--steps",
+            "10",
+            "30",
+            "--labels",
+            "wide",
+            "narrow",
+        ]
+    )
     assert (tmp_path / "fig" / "visitation.pdf").is_file() and (tmp_path / "fig" / "success_rate.png").is_file()
     data = json.loads((tmp_path / "fig" / "visitation.json").read_text())
     fractions = data["visited_fraction"]
@@ -131,7 +148,7 @@ def test_trajectories_command_draws_each_subnet_within_the_walls(tmp_path):
     assert np.allclose(paths[:, 0], START)
     assert len({tuple(np.round(p[-1], 4)) for p in paths}) == 5  # five subnets, five different paths
     for path in paths:  # no step of any path passes through a wall
-        for a, b in zip(path[:-1], path[1:]):
+        for a, b in itertools.pairwise(path):
             assert first_wall_hit(a, (b - a) * 0.999, WALLS) == 1.0 or np.allclose(a, b)
     main(["trajectories", str(folder), "-o", str(tmp_path / "fig")])
     data = json.loads((tmp_path / "fig" / "trajectories.json").read_text())

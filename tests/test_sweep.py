@@ -118,8 +118,9 @@ def test_local_sweep_is_idempotent_and_reports_a_failing_trial(tmp_path):
 
 def test_a_killed_sweep_continues_its_trial_from_the_checkpoint(tmp_path):
     folder = tmp_path / "sweep"
+    tiny = "--save-freq 200 --eval-freq 600 --eval-episodes 2"
     args = ["--algos", "omnet", "--envs", "Pendulum-v1", "-n", "1200", "--set", "learning_starts=100", "--set",
-            "gradient_steps=2", "--train-args", "--save-freq 200 --eval-freq 600 --eval-episodes 2", "-f", str(folder)]  # fmt: skip
+            "gradient_steps=2", "--train-args", tiny, "-f", str(folder)]  # fmt: skip
     command = [sys.executable, "-m", "sb3_omnet", "sweep", *args, "--no-progress", "--num-cpus", "1"]
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     run = folder / "omnet/omnet/Pendulum-v1_1"

@@ -97,7 +97,11 @@ def plot(argv: list[str]) -> None:
 
 
 def _model_file(run: Run) -> Path | None:
-    for candidate in (run.path / f"{run.env}.zip", *sorted(run.path.glob("rl_model_*_steps.zip")), run.path / "best_model.zip"):
+    for candidate in (
+        run.path / f"{run.env}.zip",
+        *sorted(run.path.glob("rl_model_*_steps.zip")),
+        run.path / "best_model.zip",
+    ):
         if candidate.is_file():
             return candidate
     return None
@@ -121,7 +125,8 @@ def maze_visitation(argv: list[str]) -> None:
     recorded = [r for r in runs if (r.path / POSITIONS_FILE).is_file()]
     if not recorded:
         raise CommandError(f"{args.folder}: no maze run recorded {POSITIONS_FILE} (the PositionRecorder callback)")
-    complete, skipped = [], []
+    complete: list[Run] = []
+    skipped: list[Run] = []
     for run in recorded:
         with np.load(run.path / POSITIONS_FILE) as data:
             enough = data["timesteps"].size and data["timesteps"].max() >= int(data["learning_starts"]) + max(args.steps)
@@ -135,20 +140,31 @@ def maze_visitation(argv: list[str]) -> None:
     maps = maze_maps.visitation(groups, args.steps, args.bins)
     rates = maze_maps.success_rates(group_runs(runs))
     written = maze_maps.plot_visitation(maps, out) + maze_maps.plot_success(rates, out)
-    lines = [f"Fraction of the {args.bins}x{args.bins} cells visited in the first K env steps after the warm-up "
-             "(mean ± std across seeds; per seed in brackets)", "",
-             "| label | seeds | " + " | ".join(f"K = {k}" for k in args.steps) + " |", "|---|---|" + "---|" * len(args.steps)]  # fmt: skip
+    header = "| label | seeds | " + " | ".join(f"K = {k}" for k in args.steps) + " |"
+    lines = [
+        f"Fraction of the {args.bins}x{args.bins} cells visited in the first K env steps after the warm-up "
+        "(mean ± std across seeds; per seed in brackets)",
+        "",
+        header,
+        "|---|---|" + "---|" * len(args.steps),
+    ]
     for label, per_k in maps.items():
         cells = [f"{e['mean']:.3f} ± {e['std']:.3f} [{', '.join(f'{f:.3f}' for f in e['fractions'])}]" for e in per_k.values()]
         lines.append(f"| {label} | {next(iter(per_k.values()))['seeds']} | " + " | ".join(cells) + " |")
     every_step = sorted({int(s) for steps, _ in rates.values() for s in steps})
+    header = "| label | seeds | " + " | ".join(str(s) for s in every_step) + " |"
     lines += ["", "Success rate of the deterministic evaluations (mean across seeds) at each evaluation step:", "",
-              "| label | seeds | " + " | ".join(str(s) for s in every_step) + " |", "|---|---|" + "---|" * len(every_step)]  # fmt: skip
+              header, "|---|---|" + "---|" * len(every_step)]  # fmt: skip
     for label, (steps, values) in rates.items():
         at = dict(zip(steps.tolist(), values.mean(axis=0)))
-        lines.append(f"| {label} | {len(values)} | " + " | ".join(f"{at[s]:.2f}" if s in at else "-" for s in every_step) + " |")
+        lines.append(
+            f"| {label} | {len(values)} | " + " | ".join(f"{at[s]:.2f}" if s in at else "-" for s in every_step) + " |"
+        )
     if skipped:
-        lines += ["", f"Skipped (fewer than {max(args.steps)} steps after the warm-up): {', '.join(str(r.path) for r in skipped)}"]
+        lines += [
+            "",
+            f"Skipped (fewer than {max(args.steps)} steps after the warm-up): {', '.join(str(r.path) for r in skipped)}",
+        ]
     markdown = "\n".join(lines)
     data = {label: {str(k): {key: e[key] for key in ("fractions", "mean", "std", "seeds")} for k, e in per_k.items()}
             for label, per_k in maps.items()}  # fmt: skip
@@ -167,7 +183,9 @@ def trajectories(argv: list[str]) -> None:
     parser = argparse.ArgumentParser(prog="sb3-omnet trajectories", description="Per-subnet paths of a maze run.")
     parser.add_argument("run", help="a PointMaze2D-v0 run folder with checkpoints (rl_model_<N>_steps.zip)")
     parser.add_argument("-o", "--out", default=None, help="output folder (default: <run>/figures)")
-    parser.add_argument("--grad-steps", nargs="+", type=int, help="gradient steps to show (nearest checkpoints; default: 4 spread)")
+    parser.add_argument(
+        "--grad-steps", nargs="+", type=int, help="gradient steps to show (nearest checkpoints; default: 4 spread)"
+    )
     args = parser.parse_args(argv)
     run = Path(args.run)
     if not (run / "evaluations.npz").is_file() and not list(run.glob("*.zip")):
@@ -195,11 +213,11 @@ def trajectories(argv: list[str]) -> None:
     ends = ["| gradient steps | env step | subnets at the goal | final positions |", "|---|---|---|---|"]
     from sb3_omnet.envs.maze import GOAL, GOAL_RADIUS
 
-    for grad_steps, entry in data.items():
+    for grad_steps_key, entry in data.items():
         final = np.array(entry["paths"])[:, -1]
         reached = int((np.linalg.norm(final - np.array(GOAL), axis=1) < GOAL_RADIUS).sum())
         positions = "; ".join(f"({x:.2f}, {y:.2f})" for x, y in final)
-        ends.append(f"| {grad_steps} | {entry['env_step']} | {reached} of {len(final)} | {positions} |")
+        ends.append(f"| {grad_steps_key} | {entry['env_step']} | {reached} of {len(final)} | {positions} |")
     _write(out, "trajectories", "\n".join(ends), data)
     print("\n".join(ends))
     print(f"wrote {', '.join(str(p) for p in written)}")

@@ -9,11 +9,11 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.figure import Figure
 
-from sb3_omnet.analysis.runs import Run, bootstrap_ci, common_curve, group_runs  # noqa: E402
+from sb3_omnet.analysis.runs import Run, bootstrap_ci, common_curve, group_runs
 
 Groups = dict[tuple[str, str], list[Run]]
 
@@ -29,13 +29,13 @@ def save_figure(fig: Figure, out: str | Path, name: str) -> list[Path]:
     return paths
 
 
-def _panels(envs: list[str]) -> tuple[Figure, np.ndarray]:
+def _panels(envs: list[str]) -> tuple[Figure, list[plt.Axes]]:
     columns = min(len(envs), 4)
     rows = -(-len(envs) // columns)
     fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.3 * rows), squeeze=False)
     for ax in axes.flat[len(envs) :]:
         ax.set_visible(False)
-    return fig, axes.flat
+    return fig, list(axes.flat)
 
 
 def _band(ax: plt.Axes, steps: np.ndarray, values: np.ndarray, label: str) -> None:

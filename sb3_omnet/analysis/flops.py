@@ -49,5 +49,6 @@ def flops_of_saved_model(path: str | Path, algo: str) -> float:
 def flops_of_preset(algo: str, env_id: str) -> float:
     """:return: :func:`flops_per_iteration` of ``algo`` with the paper's hyperparameters on ``env_id``"""
     kwargs = paper_hyperparams(algo, env_id)
-    model = sb3_omnet.ALGORITHMS[algo]("MlpPolicy", env_id, device="cpu", buffer_size=10_000, **kwargs)
-    return flops_per_iteration(model)  # type: ignore[arg-type]
+    klass: type[OffPolicyAlgorithm] = sb3_omnet.ALGORITHMS[algo]  # type: ignore[assignment]
+    model = klass("MlpPolicy", env_id, device="cpu", buffer_size=10_000, **kwargs)
+    return flops_per_iteration(model)

@@ -18,7 +18,7 @@ class _ArgsLoader(yaml.SafeLoader):
 
 _ArgsLoader.add_constructor(
     "tag:yaml.org,2002:python/object/apply:collections.OrderedDict",
-    lambda loader, node: dict(loader.construct_sequence(node.value[0], deep=True)),  # type: ignore[attr-defined]
+    lambda loader, node: dict(loader.construct_sequence(node.value[0], deep=True)),
 )
 
 
@@ -56,7 +56,7 @@ def _seed(run: Path, env: str) -> int:
     if not args.is_file():
         return -1
     with open(args) as file:
-        data = yaml.load(file, Loader=_ArgsLoader)  # noqa: S506 (a loader that only builds dicts)
+        data = yaml.load(file, Loader=_ArgsLoader)
     return int(data.get("seed", -1)) if isinstance(data, dict) and data.get("seed") is not None else -1
 
 
@@ -108,7 +108,9 @@ def common_curve(runs: list[Run]) -> tuple[np.ndarray, np.ndarray]:
     return steps, values
 
 
-def bootstrap_ci(values: np.ndarray, level: float = 0.95, n_resamples: int = 2000, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+def bootstrap_ci(
+    values: np.ndarray, level: float = 0.95, n_resamples: int = 2000, seed: int = 0
+) -> tuple[np.ndarray, np.ndarray]:
     """
     Percentile bootstrap confidence interval of the mean over the first axis (seeds).
 

@@ -99,6 +99,7 @@ class ValueBiasCallback(BaseCallback):
         model = self.model
         actor = model.actor  # type: ignore[attr-defined]
         subnet = actor.draw_subnets(1) if isinstance(actor, EnsembleActor) and actor.has_subnets else None
+        assert self.eval_env is not None, "made in _init_callback"
         obs, _ = self.eval_env.reset(seed=seed)
         observations, actions, rewards, log_probs = [], [], [], []
         done = False

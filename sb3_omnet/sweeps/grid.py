@@ -13,8 +13,9 @@ A sweep's grid: algorithms x envs x seeds x hyperparameter axes, expanded into :
         axes: {policy_kwargs.sparsity: [0.1, 0.3, 0.7, 0.9]}
         hyperparams: {learning_starts: 5000}
 
-``axes`` are swept (their product), ``hyperparams`` are fixed (an experiment's are added to the grid's); both name constructor arguments or, with a
-``policy_kwargs.`` prefix, policy kwargs, which are merged into the algorithm's preset policy kwargs for that env.
+``axes`` are swept (their product), ``hyperparams`` are fixed (an experiment's are added to the grid's); both
+name constructor arguments or, with a ``policy_kwargs.`` prefix, policy kwargs, which are merged into the
+algorithm's preset policy kwargs for that env.
 A trial's run lives in ``<folder>/<label>/<algo>/<env>_<seed + 1>``: rl_zoo3's log layout with ``<folder>/<label>``
 as the log folder (rl_zoo3's experiment ids start at 1).
 """
@@ -69,7 +70,16 @@ class Trial:
 
     def train_argv(self, folder: str | Path) -> list[str]:
         """:return: the ``sb3-omnet train`` arguments of a fresh run of this trial in sweep folder ``folder``"""
-        argv = ["--algo", self.algo, "--env", self.env, "--seed", str(self.seed), "--run-folder", str(Path(folder) / self.name)]
+        argv = [
+            "--algo",
+            self.algo,
+            "--env",
+            self.env,
+            "--seed",
+            str(self.seed),
+            "--run-folder",
+            str(Path(folder) / self.name),
+        ]
         argv += ["-f", str(Path(folder) / self.label)]
         if self.n_timesteps:
             argv += ["-n", str(self.n_timesteps)]
@@ -172,7 +182,9 @@ def _expand_experiment(experiment: dict[str, Any], where: str) -> list[Trial]:
         if algo not in sb3_omnet.ALGORITHMS:
             raise GridError(f"{where}: unknown algorithm {algo!r} (allowed: {', '.join(sb3_omnet.ALGORITHMS)})")
     envs = [str(e) for e in _as_list(experiment.get("envs"), f"{where}.envs")] if "envs" in experiment else []
-    for env in envs or [None]:
+    if not envs:
+        raise GridError(f"{where}: no envs")
+    for env in envs:
         if env not in gym.registry:
             raise GridError(f"{where}: unknown environment {env!r}: not a registered gymnasium id")
     seeds = _seeds(experiment.get("seeds", 1))

@@ -19,7 +19,8 @@ GRID_COPY = "sweep.yml"
 
 
 def _task(trial: dict[str, Any], folder: str, threads: int, device: str) -> dict[str, Any]:
-    return run_trial(Trial(**{k: tuple(v) if isinstance(v, list) else v for k, v in trial.items()}), folder, threads, device)
+    as_tuples: dict[str, Any] = {k: tuple(v) if isinstance(v, list) else v for k, v in trial.items()}
+    return run_trial(Trial(**as_tuples), folder, threads, device)
 
 
 def run_sweep(

@@ -37,7 +37,11 @@ def read_state(run: Path) -> dict[str, Any]:
 def write_state(run: Path, **state: Any) -> None:
     run.mkdir(parents=True, exist_ok=True)
     text = json.dumps(state, indent=1)
-    atomic_write(lambda tmp: Path(tmp).write_text(text), run / STATE_FILE)
+
+    def write(tmp: str) -> None:
+        Path(tmp).write_text(text)
+
+    atomic_write(write, run / STATE_FILE)
 
 
 def _alive(pid: int) -> bool:
@@ -85,7 +89,7 @@ def run_trial(trial: Trial, folder: str | Path, threads: int = 1, device: str = 
     run = Path(folder) / trial.name
     if trial_state(folder, trial) == "done":
         return read_state(run)
-    argv = trial.train_argv(folder) + ["--num-threads", str(threads), "--device", device]
+    argv = [*trial.train_argv(folder), "--num-threads", str(threads), "--device", device]
     attempts = int(read_state(run).get("attempts", 0)) + 1
     checkpoint = latest_checkpoint(run) if run.is_dir() else None
     if checkpoint is not None:
@@ -116,4 +120,3 @@ def run_trial(trial: Trial, folder: str | Path, threads: int = 1, device: str = 
     state = {"status": "done", "attempts": attempts, "wall_s": round(time.time() - started, 1), "trial": trial.to_dict()}
     write_state(run, **state)
     return state
-

@@ -286,6 +286,7 @@ def sweep_status(argv: list[str]) -> None:
     """``sb3-omnet sweep-status FOLDER``: the trials of a sweep by state, with their folders."""
     from sb3_omnet.sweeps.grid import GridError, expand, load_grid
     from sb3_omnet.sweeps.runner import GRID_COPY, format_summary, summarize
+    from sb3_omnet.sweeps.trials import read_state
 
     parser = argparse.ArgumentParser(prog="sb3-omnet sweep-status", description="Show how far a sweep got.")
     parser.add_argument("folder", help="a sweep folder (holding sweep.yml), or a grid file")
@@ -300,7 +301,11 @@ def sweep_status(argv: list[str]) -> None:
     except GridError as error:
         _fail("sweep-status", str(error))
     folder = args.folder if Path(args.folder).is_dir() else grid.get("folder") or f"sweeps/{source.stem}"
-    print(f"sweep {folder}: " + format_summary(summarize(trials, folder), verbose=args.verbose))
+    by_state = summarize(trials, folder)
+    print(f"sweep {folder}: " + format_summary(by_state, verbose=args.verbose))
+    walls = [float(read_state(Path(run)).get("wall_s", 0.0)) for run in by_state["done"]]
+    if walls:
+        print(f"training time of the finished trials: {sum(walls) / 3600:.2f} h in all, {max(walls) / 60:.1f} min the longest")
 
 
 def main(argv: Sequence[str] | None = None) -> None:

@@ -93,7 +93,7 @@ def test_local_sweep_is_idempotent_and_reports_a_failing_trial(tmp_path):
     folder = tmp_path / "sweep"
     first = _sweep(str(path), "-f", str(folder), "--max-retries", "1")
     assert first.returncode == 1, first.stderr
-    assert "4 done, 0 running, 0 interrupted, 1 failed, 0 pending (of 5 trials)" in first.stdout
+    assert "4 done, 0 running, 0 interrupted, 1 failed, 0 pending, 0 changed (of 5 trials)" in first.stdout
     broken = json.loads((folder / "broken/omnet/Pendulum-v1_1/trial.json").read_text())
     assert broken["status"] == "failed" and broken["attempts"] == 2  # the first attempt and one retry
     assert "sparsity" in (folder / "broken/omnet/Pendulum-v1_1/train.log").read_text()
@@ -113,7 +113,7 @@ def test_local_sweep_is_idempotent_and_reports_a_failing_trial(tmp_path):
     assert all(run.joinpath("trial.json").stat().st_mtime_ns == stamp for run, stamp in stamps.items())
 
     status = subprocess.run([sys.executable, "-m", "sb3_omnet", "sweep-status", str(folder)], capture_output=True, text=True)
-    assert "4 done, 0 running, 0 interrupted, 0 failed, 0 pending (of 4 trials)" in status.stdout
+    assert "4 done, 0 running, 0 interrupted, 0 failed, 0 pending, 0 changed (of 4 trials)" in status.stdout
 
 
 def test_a_killed_sweep_continues_its_trial_from_the_checkpoint(tmp_path):

@@ -1,0 +1,18 @@
+#!/bin/bash
+# Regenerates the figures and tables of docs/RESULTS.md from the sweep folders, with the package's own commands.
+#   bash docs/results/build.sh [SWEEPS_FOLDER]      (default: sweeps, as `sb3-omnet sweep <grid>` writes them)
+# The sweeps themselves:
+#   sb3-omnet sweep pendulum_sanity -f SWEEPS/pendulum_sanity
+#   sb3-omnet sweep maze -f SWEEPS/maze
+set -euo pipefail
+SWEEPS=${1:-sweeps}
+OUT=$(dirname "$0")
+for sweep in pendulum_sanity maze; do
+  mkdir -p "$OUT/$sweep"
+  sb3-omnet sweep-status "$SWEEPS/$sweep" > "$OUT/$sweep/status.txt" 2>&1 || true
+done
+sb3-omnet plot "$SWEEPS/pendulum_sanity" -o "$OUT/pendulum_sanity" --last-steps 2500 --steps 2500 5000
+sb3-omnet plot "$SWEEPS/maze" -o "$OUT/maze" --last-steps 1000 --no-flops
+sb3-omnet maze-visitation "$SWEEPS/maze" -o "$OUT/maze" --steps 100 500 1000 --labels omnet omnet-dense
+sb3-omnet trajectories "$SWEEPS/maze/omnet/omnet/PointMaze2D-v0_1" -o "$OUT/maze"
+rm -f "$OUT"/*/*.pdf  # the commands write PDFs too; the docs keep the PNGs

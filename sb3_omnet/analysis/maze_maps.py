@@ -54,7 +54,7 @@ def plot_visitation(maps: dict[str, dict[int, dict[str, Any]]], out: str | Path)
     visited cells in each title."""
     labels = list(maps)
     steps = list(next(iter(maps.values())))
-    fig, axes = plt.subplots(len(labels), len(steps), figsize=(3.4 * len(steps), 3.3 * len(labels)), squeeze=False)
+    fig, axes = plt.subplots(len(labels), len(steps), figsize=(3.9 * len(steps), 3.3 * len(labels)), squeeze=False)
     top = max(float(m["map"].max()) for per_label in maps.values() for m in per_label.values())
     for row, label in enumerate(labels):
         for column, k in enumerate(steps):

@@ -212,8 +212,6 @@ def _sweep_parser() -> argparse.ArgumentParser:
 
 
 def _sweep_grid(args: argparse.Namespace) -> tuple[dict, str]:
-    import yaml
-
     from sb3_omnet.sweeps.grid import GridError, load_grid
 
     try:
@@ -249,7 +247,8 @@ def _sweep_grid(args: argparse.Namespace) -> tuple[dict, str]:
 def sweep(argv: list[str]) -> None:
     """``sb3-omnet sweep``: expand a grid into trials and run the unfinished ones on Ray."""
     from sb3_omnet.sweeps.grid import GridError, expand
-    from sb3_omnet.sweeps.runner import format_summary, run_sweep, summarize
+    from sb3_omnet.sweeps.runner import format_summary, run_sweep
+    from sb3_omnet.sweeps.trials import trial_state
 
     args = _sweep_parser().parse_args(argv)
     if not args.grid and not args.algos:
@@ -268,9 +267,8 @@ def sweep(argv: list[str]) -> None:
     if args.algos and "experiments" in grid:
         trials = [t for t in trials if t.algo in args.algos]
     if args.dry_run:
-        by_state = summarize(trials, folder)
-        print("\n".join(f"{next(s for s, runs in by_state.items() if str(Path(folder) / t.name) in runs):12} {t.name}"
-                        for t in trials))  # fmt: skip
+        for trial in trials:
+            print(f"{trial_state(folder, trial):12} {trial.name}")
         return
     try:
         by_state = run_sweep(trials, folder, grid, args.address, args.num_cpus, args.cpus_per_trial, args.gpus_per_trial,

@@ -170,3 +170,19 @@ def test_bad_inputs_exit_with_one_line(argv, message, capsys, tmp_path, monkeypa
         main(argv)
     assert exit_info.value.code == 2
     assert message in capsys.readouterr().err
+
+
+def test_position_recorder_saves_reached_positions_and_continues_after_a_resume(tmp_path):
+    from sb3_omnet.analysis.visitation import PositionRecorder
+
+    model = sb3_omnet.OMNetSAC("MlpPolicy", "PointMaze2D-v0", learning_starts=1000, buffer_size=1000, seed=0)
+    model.learn(60, callback=PositionRecorder(str(tmp_path), save_freq=25))  # 50-step episodes: one ends at step 50
+    with np.load(tmp_path / "positions.npz") as data:
+        assert data["positions"].shape == (60, 1, 2) and list(data["timesteps"]) == list(range(1, 61))
+        assert int(data["learning_starts"]) == 1000
+        first = data["positions"].copy()
+    assert np.allclose(first[49, 0], model.replay_buffer.next_observations[49, 0])  # the terminal position, not the reset
+    assert not np.allclose(first[49, 0], START)
+    model.learn(20, callback=PositionRecorder(str(tmp_path)), reset_num_timesteps=False)
+    with np.load(tmp_path / "positions.npz") as data:
+        assert list(data["timesteps"]) == list(range(1, 81)) and np.allclose(data["positions"][:60], first)

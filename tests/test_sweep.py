@@ -85,7 +85,8 @@ def test_local_sweep_is_idempotent_and_reports_a_failing_trial(tmp_path):
         "hyperparams": {"learning_starts": 100},
         "experiments": [
             {"algos": ["sac", "omnet"]},
-            {"algos": ["omnet"], "label": "broken", "seeds": [0], "hyperparams": {"policy_kwargs.sparsity": 1.5}},
+            {"algos": ["omnet"], "label": "rejected", "seeds": [0], "hyperparams": {"policy_kwargs.sparsity": 1.5}},
+            {"algos": ["omnet"], "label": "diverging", "seeds": [0], "hyperparams": {"learning_rate": 1.0e30}},
         ],
     }
     path = tmp_path / "grid.yml"
@@ -93,10 +94,13 @@ def test_local_sweep_is_idempotent_and_reports_a_failing_trial(tmp_path):
     folder = tmp_path / "sweep"
     first = _sweep(str(path), "-f", str(folder), "--max-retries", "1")
     assert first.returncode == 1, first.stderr
-    assert "4 done, 0 running, 0 interrupted, 1 failed, 0 pending, 0 changed (of 5 trials)" in first.stdout
-    broken = json.loads((folder / "broken/omnet/Pendulum-v1_1/trial.json").read_text())
-    assert broken["status"] == "failed" and broken["attempts"] == 2  # the first attempt and one retry
-    assert "sparsity" in (folder / "broken/omnet/Pendulum-v1_1/train.log").read_text()
+    assert "4 done, 0 running, 0 interrupted, 2 failed, 0 pending, 0 changed (of 6 trials)" in first.stdout
+    rejected = json.loads((folder / "rejected/omnet/Pendulum-v1_1/trial.json").read_text())
+    assert rejected["status"] == "failed" and rejected["attempts"] == 1  # bad settings: retrying cannot help
+    assert "sparsity" in (folder / "rejected/omnet/Pendulum-v1_1/train.log").read_text()
+    diverging = json.loads((folder / "diverging/omnet/Pendulum-v1_1/trial.json").read_text())
+    assert diverging["status"] == "failed" and diverging["attempts"] == 2  # a crash: the first attempt and one retry
+    assert "the critic loss became nan" in (folder / "diverging/omnet/Pendulum-v1_1/train.log").read_text()
     for run in ("sac/sac/Pendulum-v1_1", "sac/sac/Pendulum-v1_2", "omnet/omnet/Pendulum-v1_1", "omnet/omnet/Pendulum-v1_2"):
         with np.load(folder / run / "evaluations.npz") as data:
             assert list(data["timesteps"]) == [150, 300]  # the same run folder layout as sb3-omnet train
@@ -104,7 +108,7 @@ def test_local_sweep_is_idempotent_and_reports_a_failing_trial(tmp_path):
         assert json.loads((folder / run / "trial.json").read_text())["status"] == "done"
     stamps = {run: (run / "trial.json").stat().st_mtime_ns for run in folder.glob("*/*/Pendulum-v1_*")}
 
-    # the same sweep without the broken experiment: nothing to run, no Ray started, nothing rewritten
+    # the same sweep without the failing experiments: nothing to run, no Ray started, nothing rewritten
     grid["experiments"] = grid["experiments"][:1]
     path.write_text(yaml.safe_dump(grid))
     second = _sweep(str(path), "-f", str(folder))

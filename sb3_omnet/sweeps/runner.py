@@ -13,7 +13,7 @@ from typing import Any
 import yaml
 
 from sb3_omnet.sweeps.grid import GridError, Trial
-from sb3_omnet.sweeps.trials import STATES, read_state, run_trial, trial_state, write_state
+from sb3_omnet.sweeps.trials import STATES, TrialFailed, read_state, run_trial, trial_state, write_state
 
 GRID_COPY = "sweep.yml"
 
@@ -45,7 +45,8 @@ def run_sweep(
     :param num_cpus: CPUs of the embedded Ray (``None``: all of this machine's)
     :param cpus_per_trial: CPUs (and torch threads) per trial
     :param gpus_per_trial: GPUs per trial (> 0 trains on ``cuda``)
-    :param max_retries: attempts after the first one for a trial that fails
+    :param max_retries: attempts after the first one for a trial that crashes (a worker that dies, a training that
+        raises); a trial whose settings ``sb3-omnet train`` rejects is not retried
     :param progress: show a progress bar
     :return: the run folders of the trials by final state
     """
@@ -67,7 +68,7 @@ def run_sweep(
             ray.init(address=address, log_to_driver=False)
         try:
             remote = ray.remote(max_calls=1)(_task).options(
-                num_cpus=cpus_per_trial, num_gpus=gpus_per_trial, max_retries=max_retries, retry_exceptions=True
+                num_cpus=cpus_per_trial, num_gpus=gpus_per_trial, max_retries=max_retries, retry_exceptions=[TrialFailed]
             )
             device = "cuda" if gpus_per_trial > 0 else "cpu"
             pending = {remote.remote(t.to_dict(), str(folder.resolve()), cpus_per_trial, device): t for t in todo}

@@ -22,7 +22,11 @@ STATES = ("done", "running", "interrupted", "failed", "pending", "changed")
 
 
 class TrialFailed(RuntimeError):
-    """A trial's training ended with an error; the message names the trial and its log file."""
+    """A trial's training crashed (worth retrying: it continues from its checkpoint); the message names its log."""
+
+
+class TrialRejected(RuntimeError):
+    """A trial whose settings ``sb3-omnet train`` rejected (exit code 2): retrying cannot help."""
 
 
 def read_state(run: Path) -> dict[str, Any]:
@@ -83,6 +87,7 @@ def run_trial(trial: Trial, folder: str | Path, threads: int = 1, device: str = 
     :param device: torch device of the training
     :return: the trial's final state
     :raises TrialFailed: when the training raises or exits with an error
+    :raises TrialRejected: when ``sb3-omnet train`` rejects the trial's settings
     """
     from sb3_omnet.cli import main as cli_main
 
@@ -116,6 +121,8 @@ def run_trial(trial: Trial, folder: str | Path, threads: int = 1, device: str = 
         reason = f"exit {code}" if code not in (0, None) else "no final model written"
         write_state(run, status="failed", host=socket.gethostname(), pid=os.getpid(), attempts=attempts,
                     error=reason, trial=trial.to_dict())  # fmt: skip
+        if code == 2:
+            raise TrialRejected(f"trial {trial.name}: its settings were rejected (exit 2); see {run / LOG_FILE}")
         raise TrialFailed(f"trial {trial.name} failed ({reason}); see {run / LOG_FILE}")
     state = {"status": "done", "attempts": attempts, "wall_s": round(time.time() - started, 1), "trial": trial.to_dict()}
     write_state(run, **state)

@@ -173,3 +173,23 @@ def test_a_finished_trial_with_other_settings_is_never_overwritten(tmp_path):
     assert trial_state(tmp_path, other) == "changed"
     with pytest.raises(GridError, match="hold runs with other settings"):
         run_sweep([other], tmp_path, {})
+
+
+def test_a_trial_locked_by_a_live_process_is_left_alone_and_a_stale_lock_is_taken_over(tmp_path):
+    import socket
+
+    from sb3_omnet.sweeps.grid import Trial
+    from sb3_omnet.sweeps.trials import LOCK_FILE, TrialRejected, run_trial
+
+    trial = Trial("omnet", "omnet", "Pendulum-v1", 0, 300, ("learning_rate:-1.0",), ())  # rejected at once if run
+    run = tmp_path / trial.name
+    run.mkdir(parents=True)
+    (run / LOCK_FILE).write_text(f"{socket.gethostname()} {os.getpid()}")  # a live process holds it
+    assert run_trial(trial, tmp_path)["elsewhere"] is True
+    assert not (run / "train.log").exists()
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    (run / LOCK_FILE).write_text(f"{socket.gethostname()} {dead.pid}")  # its process is gone
+    with pytest.raises(TrialRejected):
+        run_trial(trial, tmp_path)
+    assert "=== attempt 1" in (run / "train.log").read_text() and not (run / LOCK_FILE).exists()

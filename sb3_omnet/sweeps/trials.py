@@ -10,6 +10,7 @@ import shutil
 import socket
 import time
 import traceback
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -18,6 +19,7 @@ from sb3_omnet.sweeps.grid import Trial
 
 STATE_FILE = "trial.json"
 LOG_FILE = "train.log"
+LOCK_FILE = "trial.lock"
 STATES = ("done", "running", "interrupted", "failed", "pending", "changed")
 
 
@@ -60,6 +62,36 @@ def _alive(pid: int) -> bool:
     return True
 
 
+@contextlib.contextmanager
+def trial_lock(run: Path) -> Iterator[bool]:
+    """
+    Hold ``<run>/trial.lock`` (created exclusively, naming host and pid) while a trial runs, so that two sweeps on
+    one folder never train the same trial at once. A lock left by a dead process of this host is taken over.
+
+    :return: (as context) whether this process holds the lock
+    """
+    run.mkdir(parents=True, exist_ok=True)
+    path = run / LOCK_FILE
+    for _ in range(2):
+        try:
+            descriptor = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+        except FileExistsError:
+            host, _, pid = path.read_text().partition(" ")
+            if host == socket.gethostname() and not _alive(int(pid or 0)):
+                path.unlink(missing_ok=True)  # stale: its process is gone
+                continue
+            yield False
+            return
+        with os.fdopen(descriptor, "w") as file:
+            file.write(f"{socket.gethostname()} {os.getpid()}")
+        try:
+            yield True
+        finally:
+            path.unlink(missing_ok=True)
+        return
+    yield False
+
+
 def trial_state(folder: str | Path, trial: Trial) -> str:
     """
     :return: ``"done"`` (finished: state file and final model present), ``"running"``, ``"interrupted"`` (it
@@ -81,7 +113,8 @@ def trial_state(folder: str | Path, trial: Trial) -> str:
 def run_trial(trial: Trial, folder: str | Path, threads: int = 1, device: str = "auto") -> dict[str, Any]:
     """
     Run ``trial`` in this process, as ``sb3-omnet train`` would, with its output in ``<run>/train.log``: nothing
-    when it is done, from its newest complete checkpoint when one exists, else from scratch.
+    when it is done or another process holds its lock, from its newest complete checkpoint when one exists, else
+    from scratch.
 
     :param trial: the trial
     :param folder: the sweep folder
@@ -91,9 +124,16 @@ def run_trial(trial: Trial, folder: str | Path, threads: int = 1, device: str = 
     :raises TrialFailed: when the training raises or exits with an error
     :raises TrialRejected: when ``sb3-omnet train`` rejects the trial's settings
     """
+    run = Path(folder) / trial.name
+    with trial_lock(run) as held:
+        if not held:
+            return {"status": "running", "elsewhere": True, "trial": trial.to_dict()}
+        return _run_locked(trial, Path(folder), run, threads, device)
+
+
+def _run_locked(trial: Trial, folder: Path, run: Path, threads: int, device: str) -> dict[str, Any]:
     from sb3_omnet.cli import main as cli_main
 
-    run = Path(folder) / trial.name
     if trial_state(folder, trial) == "done":
         return read_state(run)
     argv = [*trial.train_argv(folder), "--num-threads", str(threads), "--device", device]
@@ -103,7 +143,7 @@ def run_trial(trial: Trial, folder: str | Path, threads: int = 1, device: str = 
         argv += ["--resume", str(run)]
     elif run.is_dir():  # an attempt that stopped before its first checkpoint: start over, keep its log and state
         for path in run.iterdir():
-            if path.name not in (LOG_FILE, STATE_FILE):
+            if path.name not in (LOG_FILE, STATE_FILE, LOCK_FILE):
                 shutil.rmtree(path) if path.is_dir() else path.unlink()
     started = time.time()
     write_state(run, status="running", host=socket.gethostname(), pid=os.getpid(), attempts=attempts, started=started,

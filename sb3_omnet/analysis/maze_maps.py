@@ -61,7 +61,7 @@ def plot_visitation(maps: dict[str, dict[int, dict[str, Any]]], out: str | Path)
             ax, entry = axes[row, column], maps[label][k]
             shown = np.ma.masked_equal(entry["map"].T, 0.0)
             image = ax.imshow(shown, origin="lower", extent=(0, 1, 0, 1), cmap="viridis",
-                              norm=matplotlib_log_norm(top))  # fmt: skip
+                              norm=_log_norm(top))  # fmt: skip
             draw_maze(ax)
             ax.set_title(f"{label} ({entry['seeds']} seeds), first {k} steps\n"
                          f"cells visited: {entry['mean']:.1%} ± {entry['std']:.1%}", fontsize=8)  # fmt: skip
@@ -69,7 +69,7 @@ def plot_visitation(maps: dict[str, dict[int, dict[str, Any]]], out: str | Path)
     return save_figure(fig, out, "visitation")
 
 
-def matplotlib_log_norm(top: float) -> Any:
+def _log_norm(top: float) -> Any:
     from matplotlib.colors import LogNorm
 
     return LogNorm(vmin=max(top * 1e-3, 1e-6), vmax=top)

@@ -1,6 +1,6 @@
 # Why does OMNet plateau on Hopper-v4 at 30K env steps (docs/RESULTS.md section 3)? OMNet with one of its choices
-# switched off at a time, against hopper_small's omnet runs (same budget, evaluations, value bias, seeds):
-# plain Adam instead of the subnet-restricted step, a dense actor (OMNet critic only), no LayerNorm.
+# switched off at a time, beside OMNet itself (the same settings as hopper_small's omnet runs; on CPU the same seed
+# repeats that run): plain Adam instead of the subnet-restricted step, a dense actor (OMNet critic only), no LayerNorm.
 folder: sweeps/hopper_omnet_ablations
 n_timesteps: 30000
 envs: [Hopper-v4]
@@ -10,6 +10,7 @@ hyperparams:
   callback: ["sb3_omnet.common.value_bias.ValueBiasCallback"]
 algos: [omnet]
 experiments:
+  - label: omnet
   - label: omnet-plain-adam
     hyperparams: {masked_updates: false}
   - label: omnet-dense-actor

@@ -68,7 +68,8 @@ def test_shipped_grids_expand():
     assert "masked_updates:False" in ablations["omnet-plain-adam"]
     assert "'subnet_actor': False" in ablations["omnet-dense-actor"][1]
     assert "'layer_norm': False" in ablations["omnet-no-layernorm"][1]
-    assert sizes["hopper_small"] == 4 * 2 and sizes["hopper_ensembles"] == 2 * 2 and sizes["hopper_omnet_ablations"] == 4 * 2
+    assert "target_entropy:-1.0" in ablations["omnet-target-entropy-1"]
+    assert sizes["hopper_small"] == 4 * 2 and sizes["hopper_ensembles"] == 2 * 2 and sizes["hopper_omnet_ablations"] == 5 * 2
     hopper_small = {t.algo: t.hyperparams for t in expand(load_grid("hopper_small"))}
     assert ablations["omnet"] == hopper_small["omnet"]  # the reference repeats hopper_small's OMNet runs
     infinite = [t for t in expand(load_grid("subnets")) if t.label == "omnet-subnetsNone"]

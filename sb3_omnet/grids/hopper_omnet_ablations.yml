@@ -1,6 +1,6 @@
 # Why does OMNet plateau on Hopper-v4 at 30K env steps (docs/RESULTS.md section 3)? OMNet with one of its choices
-# switched off at a time, beside OMNet itself (the same settings as hopper_small's omnet runs; on CPU the same seed
-# repeats that run): plain Adam instead of the subnet-restricted step, a dense actor (OMNet critic only), no LayerNorm.
+# switched off at a time, beside OMNet itself (hopper_small's omnet settings): plain Adam instead of the
+# subnet-restricted step, a dense actor (OMNet critic only), no LayerNorm; and REDQ's Hopper target entropy (-1 instead of SB3's -|A| = -3: the entropy coefficient collapses in OMNet's runs).
 folder: sweeps/hopper_omnet_ablations
 n_timesteps: 30000
 envs: [Hopper-v4]
@@ -17,3 +17,5 @@ experiments:
     hyperparams: {policy_kwargs.subnet_actor: false}
   - label: omnet-no-layernorm
     hyperparams: {policy_kwargs.layer_norm: false}
+  - label: omnet-target-entropy-1
+    hyperparams: {target_entropy: -1.0}

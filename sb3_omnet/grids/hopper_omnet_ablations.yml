@@ -1,6 +1,7 @@
 # Why does OMNet plateau on Hopper-v4 at 30K env steps (docs/RESULTS.md section 3)? OMNet with one of its choices
 # switched off at a time, beside OMNet itself (hopper_small's omnet settings): plain Adam instead of the
-# subnet-restricted step, a dense actor (OMNet critic only), no LayerNorm; and REDQ's Hopper target entropy (-1 instead of SB3's -|A| = -3: the entropy coefficient collapses in OMNet's runs).
+# subnet-restricted step, a dense actor (OMNet critic only), no LayerNorm; and REDQ's Hopper target entropy
+# (-1 instead of SB3's -|A| = -3), as OMNet's entropy coefficient falls lower than SAC-20's.
 folder: sweeps/hopper_omnet_ablations
 n_timesteps: 30000
 envs: [Hopper-v4]

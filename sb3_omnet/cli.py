@@ -282,23 +282,27 @@ def sweep(argv: list[str]) -> None:
 
 def sweep_status(argv: list[str]) -> None:
     """``sb3-omnet sweep-status FOLDER``: the trials of a sweep by state, with their folders."""
-    from sb3_omnet.sweeps.grid import GridError, expand, load_grid
-    from sb3_omnet.sweeps.runner import GRID_COPY, format_summary, summarize
+    from sb3_omnet.sweeps.grid import GridError, Trial, expand, load_grid
+    from sb3_omnet.sweeps.runner import GRID_COPY, format_summary, grid_copies, summarize
     from sb3_omnet.sweeps.trials import read_state
 
     parser = argparse.ArgumentParser(prog="sb3-omnet sweep-status", description="Show how far a sweep got.")
     parser.add_argument("folder", help="a sweep folder (holding sweep.yml), or a grid file")
     parser.add_argument("-v", "--verbose", action="store_true", help="list every trial's folder")
     args = parser.parse_args(argv)
-    source = Path(args.folder) / GRID_COPY if Path(args.folder).is_dir() else Path(args.folder)
-    if not source.is_file():
+    sources = grid_copies(args.folder) if Path(args.folder).is_dir() else [Path(args.folder)]
+    if not sources or not sources[0].is_file():
         _fail("sweep-status", f"{args.folder}: neither a sweep folder (no {GRID_COPY} in it) nor a grid file")
+    trials_by_name: dict[str, Trial] = {}  # the trials of every grid run on the folder; the latest grid's settings first
     try:
-        grid = load_grid(source)
-        trials = expand(grid)
+        for source in sources:
+            grid = load_grid(source)
+            for trial in expand(grid):
+                trials_by_name.setdefault(trial.name, trial)
     except GridError as error:
         _fail("sweep-status", str(error))
-    folder = args.folder if Path(args.folder).is_dir() else grid.get("folder") or f"sweeps/{source.stem}"
+    trials = list(trials_by_name.values())
+    folder = args.folder if Path(args.folder).is_dir() else grid.get("folder") or f"sweeps/{sources[0].stem}"
     by_state = summarize(trials, folder)
     print(f"sweep {folder}: " + format_summary(by_state, verbose=args.verbose))
     walls = [float(read_state(Path(run)).get("wall_s", 0.0)) for run in by_state["done"]]

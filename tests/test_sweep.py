@@ -13,6 +13,7 @@ import pytest
 import yaml
 
 from sb3_omnet.sweeps.grid import GRIDS_DIR, GridError, expand, load_grid
+from sb3_omnet.sweeps.runner import grid_copies, save_grid
 
 
 def test_expand_grid_labels_folders_and_policy_kwargs():
@@ -124,8 +125,9 @@ def test_local_sweep_is_idempotent_and_reports_a_failing_trial(tmp_path):
     assert "4 done" in second.stdout and "Started a local Ray" not in second.stderr
     assert all(run.joinpath("trial.json").stat().st_mtime_ns == stamp for run, stamp in stamps.items())
 
-    status = subprocess.run([sys.executable, "-m", "sb3_omnet", "sweep-status", str(folder)], capture_output=True, text=True)
-    assert "4 done, 0 running, 0 interrupted, 0 failed, 0 pending, 0 changed (of 4 trials)" in status.stdout
+    # the folder's status covers both grids run on it: the first one's failed trials are still there
+    assert [p.name for p in grid_copies(folder)] == ["sweep.yml", "sweep.1.yml"]
+    assert "4 done, 0 running, 0 interrupted, 2 failed, 0 pending, 0 changed (of 6 trials)" in _status(folder)
 
 
 def test_a_killed_sweep_continues_its_trial_from_the_checkpoint(tmp_path):
@@ -159,6 +161,15 @@ def test_a_killed_sweep_continues_its_trial_from_the_checkpoint(tmp_path):
 def _status(folder: Path) -> str:
     command = [sys.executable, "-m", "sb3_omnet", "sweep-status", str(folder)]
     return subprocess.run(command, capture_output=True, text=True).stdout
+
+
+def test_the_grids_saved_in_a_folder_are_kept_once_each(tmp_path):
+    first, second = {"algos": ["sac"], "envs": ["Pendulum-v1"]}, {"algos": ["omnet"], "envs": ["Pendulum-v1"]}
+    for grid in (first, second, first, first):
+        save_grid(tmp_path, grid)
+    texts = [yaml.safe_load(p.read_text()) for p in grid_copies(tmp_path)]
+    assert [t["algos"] for t in texts] == [["sac"], ["omnet"]]  # the latest first, each grid once
+    assert "0 done, 0 running, 0 interrupted, 0 failed, 2 pending, 0 changed (of 2 trials)" in _status(tmp_path)
 
 
 def test_experiment_hyperparams_add_to_the_grids():

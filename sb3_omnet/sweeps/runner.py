@@ -18,6 +18,29 @@ from sb3_omnet.sweeps.trials import STATES, TrialFailed, read_state, run_trial, 
 GRID_COPY = "sweep.yml"
 
 
+def grid_copies(folder: str | Path) -> list[Path]:
+    """:return: the grids saved in a sweep folder: ``sweep.yml`` (the latest), then ``sweep.1.yml``, ``sweep.2.yml``, ..."""
+    folder = Path(folder)
+    numbered = [p for p in folder.glob("sweep.*.yml") if p.name.split(".")[1].isdigit()]
+    latest = [folder / GRID_COPY] if (folder / GRID_COPY).is_file() else []
+    return latest + sorted(numbered, key=lambda p: int(p.name.split(".")[1]))
+
+
+def save_grid(folder: Path, grid: dict[str, Any]) -> None:
+    """
+    Save ``grid`` as ``<folder>/sweep.yml``. The other grids saved there before (sweeps of other grids on the same
+    folder) are kept as ``sweep.<k>.yml``, so that ``sb3-omnet sweep-status`` lists the trials of all of them.
+    """
+    text = yaml.safe_dump({**grid, "folder": str(folder)}, sort_keys=False)
+    copies = grid_copies(folder)
+    earlier = [t for t in dict.fromkeys(p.read_text() for p in copies) if t != text]
+    (folder / GRID_COPY).write_text(text)
+    for k, earlier_text in enumerate(earlier, start=1):
+        (folder / f"sweep.{k}.yml").write_text(earlier_text)
+    for stale in copies[len(earlier) + 1 :]:
+        stale.unlink()
+
+
 def _task(trial: dict[str, Any], folder: str, threads: int, device: str) -> dict[str, Any]:
     as_tuples: dict[str, Any] = {k: tuple(v) if isinstance(v, list) else v for k, v in trial.items()}
     return run_trial(Trial(**as_tuples), folder, threads, device)
@@ -40,7 +63,7 @@ def run_sweep(
 
     :param trials: the expanded grid
     :param folder: the sweep folder
-    :param grid: the grid itself, saved as ``<folder>/sweep.yml`` for ``sb3-omnet sweep-status``
+    :param grid: the grid itself, saved as ``<folder>/sweep.yml`` for ``sb3-omnet sweep-status`` (:func:`save_grid`)
     :param address: a Ray cluster's address; ``None`` starts an embedded local Ray
     :param num_cpus: CPUs of the embedded Ray (``None``: all of this machine's)
     :param cpus_per_trial: CPUs (and torch threads) per trial
@@ -55,11 +78,11 @@ def run_sweep(
 
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    (folder / GRID_COPY).write_text(yaml.safe_dump({**grid, "folder": str(folder)}, sort_keys=False))
     changed = [str(folder / t.name) for t in trials if trial_state(folder, t) == "changed"]
     if changed:
         raise GridError(f"{len(changed)} trial folder(s) hold runs with other settings, e.g. {changed[0]} (its trial.json): "
                         "give these trials another label or folder, or delete those runs")  # fmt: skip
+    save_grid(folder, grid)
     todo = [t for t in trials if trial_state(folder, t) != "done"]
     if todo:
         if address is None:

@@ -283,7 +283,7 @@ def sweep(argv: list[str]) -> None:
 def sweep_status(argv: list[str]) -> None:
     """``sb3-omnet sweep-status FOLDER``: the trials of a sweep by state, with their folders."""
     from sb3_omnet.sweeps.grid import GridError, Trial, expand, load_grid
-    from sb3_omnet.sweeps.runner import GRID_COPY, format_summary, grid_copies, summarize
+    from sb3_omnet.sweeps.runner import GRID_COPY, format_summary, grid_copies, summarize, trials_on_disk
     from sb3_omnet.sweeps.trials import read_state
 
     parser = argparse.ArgumentParser(prog="sb3-omnet sweep-status", description="Show how far a sweep got.")
@@ -301,6 +301,9 @@ def sweep_status(argv: list[str]) -> None:
                 trials_by_name.setdefault(trial.name, trial)
     except GridError as error:
         _fail("sweep-status", str(error))
+    if Path(args.folder).is_dir():  # and the trials run there by grids whose copy is gone
+        for trial in trials_on_disk(args.folder):
+            trials_by_name.setdefault(trial.name, trial)
     trials = list(trials_by_name.values())
     folder = args.folder if Path(args.folder).is_dir() else grid.get("folder") or f"sweeps/{sources[0].stem}"
     by_state = summarize(trials, folder)

@@ -14,6 +14,7 @@ import yaml
 
 from sb3_omnet.sweeps.grid import GRIDS_DIR, GridError, expand, load_grid
 from sb3_omnet.sweeps.runner import grid_copies, save_grid
+from sb3_omnet.sweeps.trials import write_state
 
 
 def test_expand_grid_labels_folders_and_policy_kwargs():
@@ -170,6 +171,10 @@ def test_the_grids_saved_in_a_folder_are_kept_once_each(tmp_path):
     texts = [yaml.safe_load(p.read_text()) for p in grid_copies(tmp_path)]
     assert [t["algos"] for t in texts] == [["sac"], ["omnet"]]  # the latest first, each grid once
     assert "0 done, 0 running, 0 interrupted, 0 failed, 2 pending, 0 changed (of 2 trials)" in _status(tmp_path)
+    # a trial folder that no saved grid lists (its grid's copy was lost) is reported from its trial.json
+    (lost,) = expand({"algos": ["redq"], "envs": ["Pendulum-v1"], "seeds": [3]})
+    write_state(tmp_path / lost.name, status="failed", trial=lost.to_dict())
+    assert "0 done, 0 running, 0 interrupted, 1 failed, 2 pending, 0 changed (of 3 trials)" in _status(tmp_path)
 
 
 def test_experiment_hyperparams_add_to_the_grids():

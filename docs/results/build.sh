@@ -5,16 +5,21 @@
 #   sb3-omnet sweep pendulum_sanity -f SWEEPS/pendulum_sanity
 #   sb3-omnet sweep maze -f SWEEPS/maze
 #   sb3-omnet sweep hopper_small -f SWEEPS/hopper_small --seeds 0, then without --seeds
+#   sb3-omnet sweep hopper_omnet_ablations -f SWEEPS/hopper_omnet_ablations -n 20000 --seeds 0
+#   sb3-omnet sweep hopper_ensembles -f SWEEPS/hopper_ensembles -n 20000 --seeds 0
 set -euo pipefail
 SWEEPS=${1:-sweeps}
 OUT=$(dirname "$0")
-for sweep in pendulum_sanity maze hopper_small; do
+for sweep in pendulum_sanity maze hopper_small hopper_omnet_ablations hopper_ensembles; do
   mkdir -p "$OUT/$sweep"
   sb3-omnet sweep-status "$SWEEPS/$sweep" > "$OUT/$sweep/status.txt" 2>&1 || true
 done
 sb3-omnet plot "$SWEEPS/pendulum_sanity" -o "$OUT/pendulum_sanity" --last-steps 2500 --steps 2500 5000
 sb3-omnet plot "$SWEEPS/maze" -o "$OUT/maze" --last-steps 1000 --no-flops
 sb3-omnet plot "$SWEEPS/hopper_small" -o "$OUT/hopper_small" --last-steps 10000
+sb3-omnet plot "$SWEEPS/hopper_omnet_ablations" -o "$OUT/hopper_omnet_ablations" --last-steps 10000 --no-flops \
+  --labels omnet-plain-adam omnet-dense-actor omnet-no-layernorm omnet-target-entropy-1
+sb3-omnet plot "$SWEEPS/hopper_ensembles" -o "$OUT/hopper_ensembles" --last-steps 10000
 sb3-omnet maze-visitation "$SWEEPS/maze" -o "$OUT/maze" --steps 100 500 1000 --labels omnet omnet-dense
 sb3-omnet trajectories "$SWEEPS/maze/omnet/omnet/PointMaze2D-v0_1" -o "$OUT/maze"
 rm -f "$OUT"/*/*.pdf  # the commands write PDFs too; the docs keep the PNGs

@@ -90,6 +90,12 @@ class Trial:
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
 
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> "Trial":
+        """The inverse of :meth:`to_dict`, also for its JSON form (lists for tuples)."""
+        fields: dict[str, Any] = {key: tuple(value) if isinstance(value, list) else value for key, value in data.items()}
+        return cls(**fields)
+
 
 def _as_list(value: Any, key: str) -> list:
     values = value if isinstance(value, list) else [value]

@@ -13,7 +13,7 @@ from typing import Any
 import yaml
 
 from sb3_omnet.sweeps.grid import GridError, Trial
-from sb3_omnet.sweeps.trials import STATES, TrialFailed, read_state, run_trial, trial_state, write_state
+from sb3_omnet.sweeps.trials import STATE_FILE, STATES, TrialFailed, read_state, run_trial, trial_state, write_state
 
 GRID_COPY = "sweep.yml"
 
@@ -42,8 +42,7 @@ def save_grid(folder: Path, grid: dict[str, Any]) -> None:
 
 
 def _task(trial: dict[str, Any], folder: str, threads: int, device: str) -> dict[str, Any]:
-    as_tuples: dict[str, Any] = {k: tuple(v) if isinstance(v, list) else v for k, v in trial.items()}
-    return run_trial(Trial(**as_tuples), folder, threads, device)
+    return run_trial(Trial.from_dict(trial), folder, threads, device)
 
 
 def run_sweep(
@@ -111,6 +110,19 @@ def run_sweep(
         finally:
             ray.shutdown()
     return summarize(trials, folder)
+
+
+def trials_on_disk(folder: str | Path) -> list[Trial]:
+    """:return: the trials whose run folders below ``folder`` hold a ``trial.json``, whichever grid started them"""
+    trials = []
+    for path in sorted(Path(folder).rglob(STATE_FILE)):
+        data = read_state(path.parent).get("trial")
+        if isinstance(data, dict):
+            try:
+                trials.append(Trial.from_dict(data))
+            except TypeError:  # written by another version of this package: not a trial this one can report on
+                continue
+    return trials
 
 
 def summarize(trials: list[Trial], folder: str | Path) -> dict[str, list[str]]:

@@ -19,7 +19,7 @@ sb3-omnet plot "$SWEEPS/maze" -o "$OUT/maze" --last-steps 1000 --no-flops
 sb3-omnet plot "$SWEEPS/hopper_small" -o "$OUT/hopper_small" --last-steps 10000
 sb3-omnet plot "$SWEEPS/hopper_omnet_ablations" -o "$OUT/hopper_omnet_ablations" --last-steps 10000 --no-flops \
   --labels omnet-plain-adam omnet-dense-actor omnet-no-layernorm omnet-target-entropy-1
-sb3-omnet plot "$SWEEPS/hopper_ensembles" -o "$OUT/hopper_ensembles" --last-steps 10000
+sb3-omnet plot "$SWEEPS/hopper_ensembles" -o "$OUT/hopper_ensembles" --last-steps 10000 --labels droq  # REDQ did not run yet
 sb3-omnet maze-visitation "$SWEEPS/maze" -o "$OUT/maze" --steps 100 500 1000 --labels omnet omnet-dense
 sb3-omnet trajectories "$SWEEPS/maze/omnet/omnet/PointMaze2D-v0_1" -o "$OUT/maze"
 rm -f "$OUT"/*/*.pdf  # the commands write PDFs too; the docs keep the PNGs

@@ -64,6 +64,24 @@ def test_batched_members_match_one_by_one(subnets, layer_norm):
         th.testing.assert_close(per_member[row], reference_forward(net, k, xs[row]))
 
 
+@pytest.mark.parametrize("members", [[0, 3, 3, 1, 0, 2], th.tensor([2, 2, 0, 1, 3, 1])])
+def test_more_members_than_subnets(members):
+    """A subnet per row (the TD targets' a' of many steps, per-env rollouts): the same values and gradients as
+    masking each row's weight with its own mask."""
+    th.manual_seed(0)
+    layer = MaskedLinear(5, 3, n_subnets=4, sparsity=0.5)
+    xs = th.randn(6, 7, 5)
+    out = layer(xs, members)
+    rows = th.as_tensor(members).tolist()
+    expected = th.stack([xs[i] @ (layer.weight * layer.subnet_masks.masks[k]) + layer.bias for i, k in enumerate(rows)])
+    th.testing.assert_close(out, expected)
+    out.square().sum().backward()
+    grad = layer.weight.grad.clone()
+    layer.weight.grad = None
+    expected.square().sum().backward()
+    th.testing.assert_close(grad, layer.weight.grad)
+
+
 def test_gradient_of_one_subnet_stays_inside_its_mask():
     th.manual_seed(0)
     net = EnsembleMLP(5, 1, [16], subnets=(4, 0.5))

@@ -119,6 +119,10 @@ class MaskedLinear(MemberLinear):
 
     def member_params(self, members: Members, detach: bool = False) -> tuple[th.Tensor, th.Tensor]:
         weight, bias = (self.weight.detach(), self.bias.detach()) if detach else (self.weight, self.bias)
+        if members is not None and len(members) > self.n_members:
+            # more members than subnets (a subnet per gradient step or per sample, with repeats): mask the
+            # weight once per subnet and copy rows, rather than copying masks and masking every row
+            return member_rows(weight * self.subnet_masks.select(None), members), bias
         masks = self.subnet_masks.select(members)
         return weight * (masks.squeeze(0) if masks.shape[0] == 1 else masks), bias
 

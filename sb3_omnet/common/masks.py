@@ -24,7 +24,7 @@ def member_rows(stack: th.Tensor, members: Members) -> th.Tensor:
     if members is None:
         return stack
     if isinstance(members, th.Tensor):
-        return stack[members]
+        return th.index_select(stack, 0, members.to(stack.device))
     if len(members) == 0:
         return stack[:0]
     first, last = members[0], members[-1]
@@ -33,7 +33,8 @@ def member_rows(stack: th.Tensor, members: Members) -> th.Tensor:
     step = members[1] - members[0]
     if step > 0 and all(b - a == step for a, b in pairwise(members)):
         return stack[first : last + 1 : step]
-    return stack[list(members)]
+    # index_select copies whole rows; advanced indexing (stack[list]) is several times slower on CPU
+    return th.index_select(stack, 0, th.as_tensor(members, device=stack.device))
 
 
 def check_subnet_config(n_subnets: int | None, sparsity: float) -> None:

@@ -2,13 +2,15 @@
 Time one training step of every algorithm against stock SB3 SAC (and SBX where installed), in one process, interleaved.
 
     python -m benchmarks.train_step --envs Hopper-v4 Humanoid-v4 --repeats 7 --memory
+    python -m benchmarks.train_step --net-arch 1024 1024 --rows sac20 omnet   # wider networks, a subset of rows
 
 For each algorithm and env: median milliseconds per gradient step (``train(gradient_steps, batch_size)`` on a replay
 buffer of random transitions, so env time is excluded) and its ratio to stock SB3 ``SAC(gradient_steps=20)``; env
 steps per second of ``learn`` at replay ratio 20 (env, action sampling and the 20 gradient steps) and the time per env
 step relative to REDQ; FLOPs per gradient step counted by ``torch.utils.flop_counter.FlopCounterMode`` (matmuls;
 elementwise operations are not counted; PyTorch rows only), with the ratio to REDQ; with ``--memory``, the memory of
-the model's tensors and the peak memory of training (see :func:`memory_of`). Writes a markdown table and JSON per env.
+the model's tensors and the peak memory of training (see :func:`memory_of`). Writes a markdown table and JSON per env;
+runs with other networks, batch sizes or thread counts than the defaults get their own files (see :func:`run_name`).
 """
 
 import argparse
@@ -58,15 +60,30 @@ def sbx_installed() -> bool:
     return True
 
 
-def build(library: str, algo: str, kwargs: dict, env_id: str, fill: int, device: str = "cpu") -> BaseAlgorithm:
-    """A model whose replay buffer holds ``fill`` random transitions (and that has trained on none)."""
+def build(
+    library: str,
+    algo: str,
+    kwargs: dict,
+    env_id: str,
+    fill: int,
+    device: str = "cpu",
+    net_arch: list[int] | None = None,
+    batch_size: int = 256,
+) -> BaseAlgorithm:
+    """
+    A model whose replay buffer holds ``fill`` random transitions (and that has trained on none).
+
+    :param net_arch: hidden layers of actor and critic (``None``: each library's default, 2 x 256)
+    """
     if library == "sbx":
         import sbx
 
         algorithm = getattr(sbx, algo)
     else:
         algorithm, kwargs = ALGORITHMS[algo], {**kwargs, "device": device}
-    model: BaseAlgorithm = algorithm("MlpPolicy", env_id, learning_starts=fill + 1, batch_size=256, seed=0, **kwargs)
+    if net_arch is not None:
+        kwargs = {**kwargs, "policy_kwargs": {**kwargs.get("policy_kwargs", {}), "net_arch": list(net_arch)}}
+    model: BaseAlgorithm = algorithm("MlpPolicy", env_id, learning_starts=fill + 1, batch_size=batch_size, seed=0, **kwargs)
     model.learn(fill)  # random transitions only
     model.learning_starts = 0  # type: ignore[attr-defined]  # from now on every env step of learn() trains
     return model
@@ -111,21 +128,23 @@ def _rss_mb(field: str) -> float:
     raise RuntimeError(f"/proc/self/status has no {field}")
 
 
-def memory_of(row: str, env_id: str, fill: int, gradient_steps: int, device: str) -> dict[str, float | None]:
+def memory_of(row: str, env_id: str, args: argparse.Namespace) -> dict[str, float | None]:
     """
     Memory of one row, measured in a fresh process after a first ``train`` call: the model's tensors (PyTorch rows),
     and the peak memory of three more ``train`` calls: on CUDA ``torch.cuda.max_memory_allocated``; on the CPU how
     far the resident memory peaks above its level before them (the step's working memory; Linux only).
     """
-    command = [sys.executable, "-m", "benchmarks.train_step", "--memory-of", row, "--envs", env_id]
-    command += ["--fill", str(fill), "--gradient-steps", str(gradient_steps), "--device", device]
+    command = [sys.executable, "-m", "benchmarks.train_step", "--memory-of", row, "--envs", env_id, "--fill", str(args.fill)]
+    command += ["--gradient-steps", str(args.gradient_steps), "--device", args.device, "--batch-size", str(args.batch_size)]
+    command += ["--threads", str(th.get_num_threads())] + (["--net-arch", *map(str, args.net_arch)] if args.net_arch else [])
     result = subprocess.run(command, check=True, capture_output=True, text=True)
     return json.loads(result.stdout.strip().splitlines()[-1])
 
 
-def _measure_memory_here(row: str, env_id: str, fill: int, gradient_steps: int, device: str) -> dict[str, float | None]:
+def _measure_memory_here(row: str, env_id: str, args: argparse.Namespace) -> dict[str, float | None]:
     library, algo, kwargs = ALL_ROWS[row]
-    model = build(library, algo, kwargs, env_id, fill, device)
+    gradient_steps, device = args.gradient_steps, args.device
+    model = build(library, algo, kwargs, env_id, args.fill, device, args.net_arch, args.batch_size)
     time_train(model, gradient_steps)
     record: dict[str, float | None] = {"train_peak_mb": None}  # None: not measured (no /proc, not Linux)
     if device == "cuda":
@@ -161,14 +180,17 @@ def interleaved(models: dict[str, BaseAlgorithm], repeats: int, measure: Callabl
 
 
 def benchmark_env(args: argparse.Namespace, env_id: str, rows: dict[str, tuple[str, str, dict[str, Any]]]) -> dict:
-    models = {row: build(lib, algo, kwargs, env_id, args.fill, args.device) for row, (lib, algo, kwargs) in rows.items()}
+    models = {
+        row: build(lib, algo, kwargs, env_id, args.fill, args.device, args.net_arch, args.batch_size)
+        for row, (lib, algo, kwargs) in rows.items()
+    }
     for model in models.values():  # warm-up (and SBX's jit compilation)
         time_train(model, args.gradient_steps)
         time_env_steps(model, 2)
     ms = interleaved(models, args.repeats, lambda m: time_train(m, args.gradient_steps))
     env_rate = interleaved(models, max(1, args.repeats // 2), lambda m: time_env_steps(m, args.env_steps))
     flops = {row: flops_per_step(m, args.gradient_steps) for row, m in models.items() if rows[row][0] != "sbx"}
-    memory = {row: memory_of(row, env_id, args.fill, args.gradient_steps, args.device) for row in rows} if args.memory else {}
+    memory = {row: memory_of(row, env_id, args) for row in rows} if args.memory else {}
     results = {}
     for row in models:
         record: dict[str, float | None] = {
@@ -188,7 +210,7 @@ def profile_row(row: str, env_id: str, args: argparse.Namespace, out: Path) -> s
     from torch.profiler import ProfilerActivity, profile
 
     library, algo, kwargs = ALL_ROWS[row]
-    model = build(library, algo, kwargs, env_id, args.fill, args.device)
+    model = build(library, algo, kwargs, env_id, args.fill, args.device, args.net_arch, args.batch_size)
     for _ in range(3):
         time_train(model, args.gradient_steps)
     activities = [ProfilerActivity.CPU] + ([ProfilerActivity.CUDA] if args.device == "cuda" else [])
@@ -196,11 +218,30 @@ def profile_row(row: str, env_id: str, args: argparse.Namespace, out: Path) -> s
         for _ in range(2):
             time_train(model, args.gradient_steps)
     text = prof.key_averages().table(sort_by="self_cpu_time_total", row_limit=30)
-    path = out / f"profile_{row.replace(' ', '_')}_{env_id}.txt"
+    path = out / f"profile_{row.replace(' ', '_')}_{run_name(env_id, args)}.txt"
     path.write_text(
-        f"{row} on {env_id}: 2 x train({args.gradient_steps}, 256), {th.get_num_threads()} torch threads\n{text}\n"
+        f"{row} on {env_id}: 2 x train({args.gradient_steps}, {args.batch_size}), {networks(args)} networks, "
+        f"{th.get_num_threads()} torch threads\n{text}\n"
     )
     return text
+
+
+def networks(args: argparse.Namespace) -> str:
+    """The hidden layers of the run, as ``2x256``."""
+    sizes = args.net_arch or [256, 256]
+    return f"{len(sizes)}x{sizes[0]}" if len(set(sizes)) == 1 else "-".join(map(str, sizes))
+
+
+def run_name(env_id: str, args: argparse.Namespace) -> str:
+    """The env id, plus what differs from the default run (networks, batch size, threads): the name of its files."""
+    name = env_id
+    if args.net_arch and list(args.net_arch) != [256, 256]:
+        name += f"_{networks(args)}"
+    if args.batch_size != 256:
+        name += f"_batch{args.batch_size}"
+    if args.threads is not None:
+        name += f"_threads{args.threads}"
+    return name
 
 
 def _fmt(value: float | None, digits: int) -> str:
@@ -210,7 +251,8 @@ def _fmt(value: float | None, digits: int) -> str:
 def table(command: str, machine: str, args: argparse.Namespace, env_id: str, results: dict) -> str:
     memory_head = " | model MB | train peak MB |" if args.memory else " |"
     lines = [
-        f"`{command}` on {machine}; {env_id}, batch 256, 2x256 networks, medians of {args.repeats} interleaved repeats "
+        f"`{command}` on {machine}; {env_id}, batch {args.batch_size}, {networks(args)} networks, medians of "
+        f"{args.repeats} interleaved repeats "
         f"of {args.gradient_steps} gradient steps (env steps/s: {max(1, args.repeats // 2)} repeats of "
         f"{args.env_steps} env steps at replay ratio 20)",
         "",
@@ -243,15 +285,31 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--no-sbx", action="store_true", help="leave out the SBX rows even where SBX is installed")
     parser.add_argument("--memory", action="store_true", help="measure memory, each row in a fresh process")
     parser.add_argument("--profile", metavar="ROW", help="only profile this row (e.g. omnet) with torch.profiler")
+    parser.add_argument("--rows", nargs="+", metavar="ROW", help="only these rows (the SB3 SAC and REDQ rows are always in)")
+    parser.add_argument("--net-arch", nargs="+", type=int, metavar="SIZE", help="hidden layers of every network (2 x 256)")
+    parser.add_argument("--batch-size", type=int, default=256)
+    parser.add_argument("--threads", type=int, help="torch threads (default: torch's choice, one per core)")
     parser.add_argument("--memory-of", help=argparse.SUPPRESS)  # internal: measure one row's memory, print JSON
     args = parser.parse_args(argv)
+    for name, value in (("--batch-size", args.batch_size), ("--threads", args.threads), ("--repeats", args.repeats)):
+        if value is not None and value < 1:
+            parser.error(f"{name} {value}: use an int >= 1")
+    if args.net_arch is not None and min(args.net_arch) < 1:
+        parser.error(f"--net-arch {' '.join(map(str, args.net_arch))}: every layer needs a size >= 1")
+    if args.threads is not None:
+        th.set_num_threads(args.threads)
     if args.memory_of:
-        print(json.dumps(_measure_memory_here(args.memory_of, args.envs[0], args.fill, args.gradient_steps, args.device)))
+        print(json.dumps(_measure_memory_here(args.memory_of, args.envs[0], args)))
         return
     if args.device == "cuda" and not th.cuda.is_available():
         parser.error("--device cuda: no CUDA device is available")
 
     rows = ROWS | (SBX_ROWS if sbx_installed() and not args.no_sbx else {}) | (ABLATIONS if args.ablations else {})
+    if args.rows:
+        unknown = [row for row in args.rows if row not in ALL_ROWS]
+        if unknown:
+            parser.error(f"--rows: unknown {', '.join(map(repr, unknown))}; the rows are {', '.join(map(repr, ALL_ROWS))}")
+        rows = {row: spec for row, spec in ALL_ROWS.items() if row in {REFERENCE, REDQ, *args.rows}}
     command = "python -m benchmarks.train_step " + " ".join(argv if argv is not None else sys.argv[1:])
     gpu = f", {th.cuda.get_device_name()}" if args.device == "cuda" else ""
     machine = (
@@ -274,9 +332,17 @@ def main(argv: list[str] | None = None) -> None:
         results = benchmark_env(args, env_id, rows)
         text = table(command, machine, args, env_id, results)
         print(text + "\n")
-        (out / f"train_step_{env_id}.md").write_text(text + "\n")
-        record = {"command": command, "machine": machine, "env": env_id, "results": results}
-        (out / f"train_step_{env_id}.json").write_text(json.dumps(record, indent=2))
+        name = run_name(env_id, args)
+        (out / f"train_step_{name}.md").write_text(text + "\n")
+        record = {
+            "command": command,
+            "machine": machine,
+            "env": env_id,
+            "batch_size": args.batch_size,
+            "net_arch": args.net_arch or [256, 256],
+            "results": results,
+        }
+        (out / f"train_step_{name}.json").write_text(json.dumps(record, indent=2))
 
 
 if __name__ == "__main__":

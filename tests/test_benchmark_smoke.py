@@ -39,3 +39,29 @@ def test_benchmark_profiles_one_row(tmp_path):
     )  # fmt: skip
     text = (tmp_path / "profile_omnet_Pendulum-v1.txt").read_text()
     assert "Self CPU" in text and "aten::addmm" in text
+
+
+def test_benchmark_with_other_networks_a_subset_of_rows_and_one_thread(tmp_path):
+    subprocess.run(
+        [sys.executable, "-m", "benchmarks.train_step", "--envs", "Pendulum-v1", "--repeats", "1", "--gradient-steps", "2",
+         "--env-steps", "2", "--fill", "300", "--rows", "omnet", "--net-arch", "32", "32", "--batch-size", "64",
+         "--threads", "1", "--memory", "--out", str(tmp_path)],
+        cwd=ROOT, check=True, capture_output=True, timeout=600,
+    )  # fmt: skip
+    name = "train_step_Pendulum-v1_2x32_batch64_threads1"
+    record = json.loads((tmp_path / f"{name}.json").read_text())
+    # the reference and REDQ rows stay, as every ratio needs them
+    assert set(record["results"]) == {"sb3 SAC(gradient_steps=20)", "redq", "omnet"}
+    assert record["net_arch"] == [32, 32] and record["batch_size"] == 64
+    text = (tmp_path / f"{name}.md").read_text()
+    assert "1 torch threads" in text and "batch 64, 2x32 networks" in text
+    # 2 x 32 networks hold far fewer weights than the default 2 x 256 ones
+    assert record["results"]["omnet"]["model_tensors_mb"] < 0.5
+
+
+def test_benchmark_names_an_unknown_row(tmp_path):
+    result = subprocess.run(
+        [sys.executable, "-m", "benchmarks.train_step", "--envs", "Pendulum-v1", "--rows", "omnett", "--out", str(tmp_path)],
+        cwd=ROOT, capture_output=True, text=True, timeout=600,
+    )  # fmt: skip
+    assert result.returncode == 2 and "unknown 'omnett'" in result.stderr

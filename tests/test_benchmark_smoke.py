@@ -1,9 +1,14 @@
 """Smoke test of the training-step benchmark (no timing assertions)."""
 
+import inspect
 import json
+import math
+import shutil
 import subprocess
 import sys
 from pathlib import Path
+
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -65,3 +70,40 @@ def test_benchmark_names_an_unknown_row(tmp_path):
         cwd=ROOT, capture_output=True, text=True, timeout=600,
     )  # fmt: skip
     assert result.returncode == 2 and "unknown 'omnett'" in result.stderr
+
+
+def test_phases_attribute_samples_to_the_statements_of_train():
+    from benchmarks.phases import OTHER, PHASES, phase_lines, phase_shares
+    from sb3_omnet.common.ensemble_sac import EnsembleSAC
+
+    lines = phase_lines()
+    assert set(lines.values()) == set(PHASES)  # every phase found, in exactly one statement
+    source, first = inspect.getsourcelines(EnsembleSAC.train)
+    backward = next(first + i for i, text in enumerate(source) if "critic_loss.backward()" in text)
+    target = next(first + i for i, text in enumerate(source) if "self.critic_target.all_q_values(" in text)
+    assert lines[backward] == "critic backward" and lines[target] == "TD target: target critic pass"
+    frame = "EnsembleSAC.train (sb3_omnet/common/ensemble_sac.py:{})"
+    raw = "\n".join(
+        [
+            f"<module> (loop.py:3);{frame.format(backward)};run_backward (torch/autograd/graph.py:1) 30",
+            f"<module> (loop.py:3);{frame.format(target)};all_q_values (sb3_omnet/common/policies.py:93) 10",
+            f"<module> (loop.py:3);{frame.format(first)} 10",  # the def line: not a phase
+            "<module> (loop.py:5);build (benchmarks/train_step.py:80) 50",  # outside train: not counted
+        ]
+    )
+    shares, samples = phase_shares(raw, lines)
+    assert samples == 50
+    assert shares["critic backward"] == 0.6 and shares["TD target: target critic pass"] == 0.2 and shares[OTHER] == 0.2
+    assert math.isclose(sum(shares.values()), 1.0)
+
+
+@pytest.mark.skipif(shutil.which("py-spy") is None, reason="needs py-spy (pip install py-spy)")
+def test_phases_of_a_short_run(tmp_path):
+    subprocess.run(
+        [sys.executable, "-m", "benchmarks.phases", "--rows", "omnet", "--env", "Pendulum-v1", "--seconds", "3",
+         "--out", str(tmp_path)],
+        cwd=ROOT, check=True, capture_output=True, timeout=600,
+    )  # fmt: skip
+    record = json.loads((tmp_path / "phases_Pendulum-v1.json").read_text())["results"]["omnet"]
+    assert record["samples"] > 0 and record["ms_per_gradient_step"] > 0
+    assert record["shares"]["critic backward"] > 0 and math.isclose(sum(record["shares"].values()), 1.0)

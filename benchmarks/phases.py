@@ -17,6 +17,7 @@ import collections
 import inspect
 import json
 import re
+import shlex
 import shutil
 import subprocess
 import sys
@@ -33,7 +34,7 @@ from sb3_omnet.common.ensemble_sac import EnsembleSAC
 #: phase -> a piece of source that occurs in exactly one statement of ``EnsembleSAC.train``
 PHASES = {
     "replay sampling (once per env step)": "self._sample_batches(",
-    "a' and log pi(a'|s') (batched, once per actor update)": "self.actor.action_log_prob_steps(",
+    "a' and its log-probability (batched, once per actor update)": "self.actor.action_log_prob_steps(",
     "TD target: target critic pass": "self.critic_target.all_q_values(",
     "TD target: min over members, Bellman backup": "target_q = th.addcmul(",
     "critic forward": "self.critic.all_q_values(obs",
@@ -157,7 +158,7 @@ def main(argv: list[str] | None = None) -> None:
     if py_spy is None:
         parser.error("py-spy is not installed: pip install py-spy")
     results = {row: profile(row, args, py_spy) for row in args.rows}
-    command = "python -m benchmarks.phases " + " ".join(argv if argv is not None else sys.argv[1:])
+    command = "python -m benchmarks.phases " + shlex.join(argv if argv is not None else sys.argv[1:])
     text = table(command, args, results)
     print(text)
     out = Path(args.out)

@@ -16,6 +16,7 @@ runs with other networks, batch sizes or thread counts than the defaults get the
 import argparse
 import json
 import platform
+import shlex
 import subprocess
 import sys
 import time
@@ -310,12 +311,12 @@ def main(argv: list[str] | None = None) -> None:
         if unknown:
             parser.error(f"--rows: unknown {', '.join(map(repr, unknown))}; the rows are {', '.join(map(repr, ALL_ROWS))}")
         rows = {row: spec for row, spec in ALL_ROWS.items() if row in {REFERENCE, REDQ, *args.rows}}
-    command = "python -m benchmarks.train_step " + " ".join(argv if argv is not None else sys.argv[1:])
+    command = "python -m benchmarks.train_step " + shlex.join(argv if argv is not None else sys.argv[1:])
     gpu = f", {th.cuda.get_device_name()}" if args.device == "cuda" else ""
     machine = (
         f"{platform.processor() or platform.machine()}{gpu}, {th.get_num_threads()} torch threads, torch {th.__version__}"
     )
-    if sbx_installed() and "sbx SAC(gradient_steps=20)" in rows:
+    if any(library == "sbx" for library, _, _ in rows.values()):
         import jax
 
         machine += f", jax {jax.__version__} ({jax.default_backend()})"

@@ -11,6 +11,7 @@ outputs of shape ``(K, B, out)``.
 import inspect
 import math
 from itertools import pairwise
+from typing import cast
 
 import torch as th
 from torch import nn
@@ -54,11 +55,20 @@ class MemberLinear(nn.Module):
         raise NotImplementedError
 
     def forward(self, x: th.Tensor, members: Members = None, detach: bool = False) -> th.Tensor:
+        """
+        :param x: inputs, ``(B, in)`` for all members or ``(K, B, in)`` with one slice per member
+        :return: outputs of shape ``(K, B, out)``
+        """
+        out = self.transform(x, members, detach)
+        return out.unsqueeze(0) if out.dim() == 2 else out
+
+    def transform(self, x: th.Tensor, members: Members = None, detach: bool = False) -> th.Tensor:
+        """:meth:`forward`, but a single member's output keeps the shape ``(B, out)``: no view to make and undo per layer."""
         weight, bias = self.member_params(members, detach)
         if weight.dim() == 2:  # one member: a plain matrix product is the fastest kernel
-            return th.addmm(bias, x if x.dim() == 2 else x[0], weight).unsqueeze(0)
-        if x.dim() == 2:  # one input for all members: (B, in) @ (K, in, out) broadcasts to (K, B, out)
-            return th.matmul(x, weight) + bias
+            return th.addmm(bias, x if x.dim() == 2 else x[0], weight)
+        if x.dim() == 2:  # one input for all members: a view of it per member, one fused multiply-add
+            x = x.expand(weight.shape[0], *x.shape)
         return th.baddbmm(bias, x, weight)
 
 
@@ -123,8 +133,9 @@ class MaskedLinear(MemberLinear):
             # more members than subnets (a subnet per gradient step or per sample, with repeats): mask the
             # weight once per subnet and copy rows, rather than copying masks and masking every row
             return member_rows(weight * self.subnet_masks.select(None), members), bias
-        masks = self.subnet_masks.select(members)
-        return weight * (masks.squeeze(0) if masks.shape[0] == 1 else masks), bias
+        if members is not None and len(members) == 1:
+            return weight * self.subnet_masks.float_masks[int(members[0])], bias
+        return weight * self.subnet_masks.select(members), bias
 
     def extra_repr(self) -> str:
         return f"in_features={self.in_features}, out_features={self.out_features}"
@@ -154,6 +165,8 @@ class MemberLayerNorm(nn.Module):
         if weight.shape[0] == 1:
             return F.layer_norm(x, (self.features,), weight.view(-1), bias.view(-1))
         weight, bias = member_rows(weight, members), member_rows(bias, members)
+        if x.dim() == 2 and weight.shape[0] == 1:  # one member's (B, features) input
+            return F.layer_norm(x, (self.features,), weight.view(-1), bias.view(-1))
         return th.addcmul(bias, F.layer_norm(x, (self.features,)), weight)
 
 
@@ -225,8 +238,8 @@ class EnsembleMLP(nn.Module):
         :return: outputs of shape ``(K, B, out)``
         """
         last = len(self.linears) - 1
-        for depth, linear in enumerate(self.linears):
-            x = linear(x, members, detach)
+        for depth, linear in enumerate(cast("list[MemberLinear]", self.linears)):
+            x = linear.transform(x, members, detach)  # (B, out) for a single member: one unsqueeze, at the end
             if depth == last:
                 break
             if self.dropout > 0.0:
@@ -234,4 +247,4 @@ class EnsembleMLP(nn.Module):
             if self.norms is not None:
                 x = self.norms[depth](x, members, detach)
             x = self.activation(x)
-        return x
+        return x.unsqueeze(0) if x.dim() == 2 else x

@@ -133,9 +133,8 @@ class MaskedLinear(MemberLinear):
             # more members than subnets (a subnet per gradient step or per sample, with repeats): mask the
             # weight once per subnet and copy rows, rather than copying masks and masking every row
             return member_rows(weight * self.subnet_masks.select(None), members), bias
-        if members is not None and len(members) == 1:
-            return weight * self.subnet_masks.float_masks[int(members[0])], bias
-        return weight * self.subnet_masks.select(members), bias
+        masks = self.subnet_masks.select(members)
+        return weight * (masks[0] if masks.shape[0] == 1 else masks), bias
 
     def extra_repr(self) -> str:
         return f"in_features={self.in_features}, out_features={self.out_features}"

@@ -33,7 +33,7 @@ def member_rows(stack: th.Tensor, members: Members) -> th.Tensor:
     step = members[1] - members[0]
     if step > 0 and all(b - a == step for a, b in pairwise(members)):
         return stack[first : last + 1 : step]
-    # index_select copies whole rows; advanced indexing (stack[list]) is several times slower on CPU
+    # index_select copies whole rows: faster on CPU than advanced indexing (stack[list])
     return th.index_select(stack, 0, th.as_tensor(members, device=stack.device))
 
 

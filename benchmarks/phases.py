@@ -28,7 +28,7 @@ from pathlib import Path
 
 import torch as th
 
-from benchmarks.train_step import ALL_ROWS, build, networks
+from benchmarks.train_step import ALL_ROWS, build, networks, run_name
 from sb3_omnet.common.ensemble_sac import EnsembleSAC
 
 #: phase -> a piece of source that occurs in exactly one statement of ``EnsembleSAC.train``
@@ -87,12 +87,12 @@ def phase_shares(raw_profile: str, lines: dict[int, str]) -> tuple[dict[str, flo
 def run_loop(args: argparse.Namespace) -> None:
     """The sampled process: ``train`` in a loop for ``--seconds``, then its ms per gradient step, as JSON, to a file."""
     library, algo, kwargs = ALL_ROWS[args.loop]
-    model = build(library, algo, kwargs, args.env, 1000, net_arch=args.net_arch)
+    model = build(library, algo, kwargs, args.env, 1000, net_arch=args.net_arch, batch_size=args.batch_size)
     for _ in range(3):
-        model.train(20, 256)  # type: ignore[attr-defined]
+        model.train(20, args.batch_size)  # type: ignore[attr-defined]
     calls, start = 0, time.perf_counter()
     while time.perf_counter() - start < args.seconds:
-        model.train(20, 256)  # type: ignore[attr-defined]
+        model.train(20, args.batch_size)  # type: ignore[attr-defined]
         calls += 1
     ms = (time.perf_counter() - start) / (calls * 20) * 1000
     Path(args.result).write_text(json.dumps({"ms_per_gradient_step": ms}))
@@ -116,7 +116,7 @@ def profile(row: str, args: argparse.Namespace, py_spy: str) -> dict:
 def table(command: str, args: argparse.Namespace, results: dict[str, dict]) -> str:
     rows = list(results)
     lines = [
-        f"`{command}`; {args.env}, batch 256, {networks(args)} networks, {th.get_num_threads()} torch threads, "
+        f"`{command}`; {args.env}, batch {args.batch_size}, {networks(args)} networks, {th.get_num_threads()} torch threads, "
         f"torch {th.__version__}; ms per gradient step = share of py-spy's samples inside train x the loop's ms per "
         "gradient step",
         "",
@@ -142,6 +142,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--out", default="benchmarks/results")
     parser.add_argument("--loop", metavar="ROW", help=argparse.SUPPRESS)  # internal: the sampled process
     parser.add_argument("--result", help=argparse.SUPPRESS)  # internal: where the sampled process writes its timing
+    parser.set_defaults(batch_size=256)  # the loop's train(20, 256), as in benchmarks.train_step
     args = parser.parse_args(argv)
     if args.threads is not None:
         th.set_num_threads(args.threads)
@@ -163,9 +164,9 @@ def main(argv: list[str] | None = None) -> None:
     print(text)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    suffix = "" if not args.net_arch or list(args.net_arch) == [256, 256] else f"_{networks(args)}"
-    (out / f"phases_{args.env}{suffix}.md").write_text(text + "\n")
-    (out / f"phases_{args.env}{suffix}.json").write_text(json.dumps({"command": command, "results": results}, indent=2))
+    name = run_name(args.env, args)
+    (out / f"phases_{name}.md").write_text(text + "\n")
+    (out / f"phases_{name}.json").write_text(json.dumps({"command": command, "results": results}, indent=2))
 
 
 if __name__ == "__main__":

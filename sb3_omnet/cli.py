@@ -40,7 +40,9 @@ import sb3_omnet  # registers this package's environments
 from sb3_omnet.common.checkpoints import latest_checkpoint
 from sb3_omnet.presets import HYPERPARAMS_DIR
 
-COMMANDS = ("train", "enjoy", "record-video", "sweep", "sweep-status", "plot", "maze-visitation", "trajectories")
+COMMANDS = (
+    "train", "enjoy", "record-video", "sweep", "sweep-status", "plot", "maze-visitation", "trajectories", "diagnose"
+)  # fmt: skip
 
 
 def _fail(command: str, message: str) -> None:
@@ -325,7 +327,7 @@ def main(argv: Sequence[str] | None = None) -> None:
 
     handlers = {"train": train, "enjoy": enjoy, "record-video": record_video, "sweep": sweep, "sweep-status": sweep_status,
                 "plot": commands.plot, "maze-visitation": commands.maze_visitation,
-                "trajectories": commands.trajectories}  # fmt: skip
+                "trajectories": commands.trajectories, "diagnose": commands.diagnose}  # fmt: skip
     if command not in handlers:
         _fail(command, f"unknown command (allowed: {', '.join(COMMANDS)})")
     try:

@@ -68,6 +68,13 @@ def test_train_writes_model_evaluations_checkpoints_and_tensorboard(trained):
         "train/actor_loss",
         "train/ent_coef",
         "train/q_std",
+        "train/entropy",
+        "train/target_entropy",
+        "train/action_std",
+        "train/saturated_actions",
+        "train/q_grad_norm",
+        "train/q_grad_ratio",
+        "train/q_grad_cosine",
         "time/grad_steps_per_sec",
         "subnets/critic_updates_0",
         "subnets/rollout_episodes_0",
@@ -82,6 +89,35 @@ def test_train_writes_model_evaluations_checkpoints_and_tensorboard(trained):
     assert [c.title for c in layout.category] == list(LAYOUT)
     charts = {chart.title: list(chart.multiline.tag) for c in layout.category for chart in c.chart}
     assert charts["critic subnet updates"] == [r"subnets/critic_updates_\d+"]
+
+
+def test_diagnose_reports_each_checkpoint_on_its_replay_buffer(trained, tmp_path):
+    import json
+
+    from sb3_omnet.analysis.diagnose import buffer_observations, model_diagnostics
+
+    run = trained / "logs" / "omnet" / "Pendulum-v1_1"
+    result = cli("diagnose", str(run), "--n", "64", "-o", str(tmp_path), cwd=trained)
+    assert "| 200 |" in result.stdout and "| 400 |" in result.stdout
+    data = json.loads((tmp_path / "diagnostics.json").read_text())
+    assert list(data) == ["200", "400"]
+    evaluations = np.load(run / "evaluations.npz")
+    assert data["400"]["eval/mean_reward"] == pytest.approx(float(evaluations["results"][-1].mean()))
+    # the same numbers computed by hand: the checkpoint's model on the first 200 transitions of the final buffer
+    model = OMNetSAC.load(run / "rl_model_400_steps.zip", device="cpu")
+    model.load_replay_buffer(run / "rl_model_replay_buffer_400_steps.pkl")
+    rng = np.random.default_rng(0)
+    first = buffer_observations(model.replay_buffer, 200, 64, rng)
+    drawn = np.random.default_rng(0).integers(200, size=64)
+    assert th.equal(first, th.as_tensor(model.replay_buffer.observations[:200, 0][drawn]))
+    second = buffer_observations(model.replay_buffer, 400, 64, rng)
+    th.manual_seed(0)
+    expected = model_diagnostics(model, second)
+    for key, value in expected.items():
+        assert data["400"][key] == pytest.approx(value, rel=1e-5), key
+    assert data["400"]["train/target_entropy"] == -1.0 and 0 < data["400"]["train/q_grad_ratio"] <= 1
+    failed = cli("diagnose", str(run), "--steps", "300", cwd=trained, check=False)
+    assert failed.returncode == 2 and "no checkpoint at env steps [300]" in failed.stderr
 
 
 def test_enjoy_loads_the_trained_agent(trained):

@@ -118,7 +118,7 @@ def test_td_target_matches_the_paper_formula():
     fill_buffer(model)
     _force_draws(model, updated=[4], target=[1, 3], next_action=[2], actor=[0])
     batches = model._sample_batches(1, 16)
-    model._sample_batches = lambda g, b: batches
+    model._sample_batches = lambda g, b, a=0: batches
     next_obs, obs, actions = batches.next_observations[0], batches.observations[0], batches.actions[0]
     seed = 123
     th.manual_seed(seed)
@@ -146,8 +146,8 @@ def test_actor_loss_averages_all_subnets_without_critic_gradient():
         actions, log_prob = model.actor.action_log_prob(obs, th.tensor([3]))
         q_all = th.stack([reference_q(model.critic, k, obs, actions) for k in range(5)])
         expected = (0.1 * log_prob.view(-1, 1) - q_all.mean(dim=0)).mean()
-    th.testing.assert_close(stats[0], expected)
-    th.testing.assert_close(stats[2], q_all.std(dim=0).mean())
+    th.testing.assert_close(stats["train/actor_loss"], expected)
+    th.testing.assert_close(stats["train/q_std"], q_all.std(dim=0).mean())
     assert all(p.grad is None for p in model.critic.parameters())
     grads = [layer.weight.grad for layer in model.actor.mlp.linears]
     for layer, grad in zip(model.actor.mlp.linears, grads):

@@ -85,7 +85,7 @@ def test_redq_target_uses_two_distinct_critics_and_all_ten_are_trained():
 
 
 def test_droq_dropout_is_active_in_target_and_actor_loss():
-    model = small(DroQ, policy_kwargs=dict(dropout=0.5), policy_delay=1)
+    model = small(DroQ, policy_kwargs=dict(dropout=0.5), policy_delay=1, diagnostics_interval=0)
     fill_buffer(model)
     modes = []
     for net in (model.critic_target, model.critic):  # record the training flag at every pass

@@ -224,3 +224,36 @@ def trajectories(argv: list[str]) -> None:
     _write(out, "trajectories", "\n".join(ends), data)
     print("\n".join(ends))
     print(f"wrote {', '.join(str(p) for p in written)}")
+
+
+def diagnose(argv: list[str]) -> None:
+    """``sb3-omnet diagnose RUN``: policy entropy, action spread and the critic's action-gradients at each checkpoint."""
+    import sb3_omnet
+    from sb3_omnet.analysis import diagnose as diagnostics
+
+    parser = argparse.ArgumentParser(
+        prog="sb3-omnet diagnose", description="Policy diagnostics of a run's checkpoints, on its replay buffer."
+    )
+    parser.add_argument("run", help="a run folder with checkpoints (rl_model_<N>_steps.zip) and a replay buffer")
+    parser.add_argument("--algo", help="the algorithm that trained it (default: the run's parent folder name)")
+    parser.add_argument("--steps", nargs="+", type=int, help="env steps to report (default: every checkpoint)")
+    parser.add_argument("--n", type=int, default=2560, help="observations per checkpoint (default: 2560)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the observation draw and of the policy's samples")
+    parser.add_argument("-o", "--out", default=None, help="output folder (default: <run>/figures)")
+    args = parser.parse_args(argv)
+    run = Path(args.run)
+    from sb3_omnet.common.ensemble_sac import EnsembleSAC
+
+    algo = args.algo or run.parent.name
+    algorithm = sb3_omnet.ALGORITHMS.get(algo)
+    if algorithm is None or not issubclass(algorithm, EnsembleSAC):
+        raise CommandError(f"{run}: algorithm {algo!r} is not one of this package's ensemble algorithms (pass --algo)")
+    if args.n < 2:
+        raise CommandError(f"--n={args.n} is not allowed: use an int >= 2")
+    try:
+        results = diagnostics.diagnose_run(run, algorithm, args.steps, args.n, args.seed)
+    except ValueError as error:
+        raise CommandError(str(error)) from None
+    table = diagnostics.markdown_table(results)
+    _write(Path(args.out or run / "figures"), "diagnostics", table, {str(k): v for k, v in results.items()})
+    print(table)

@@ -2,7 +2,9 @@
 The high-replay-ratio SAC core that OMNetSAC, REDQ, DroQ, SAC-20 and the single-critic variants share.
 
 One env step runs ``gradient_steps`` critic updates (the replay ratio) and one actor + entropy update per
-``policy_delay`` critic updates, as REDQ does. The critic is an ensemble evaluated in batched passes;
+``policy_delay`` critic updates: by default as REDQ's reference code does it (on the critic's minibatch,
+before that critic step), or as DroQ's does (``actor_update="after_critic"``: after the critic step, on a
+fresh minibatch). The critic is an ensemble evaluated in batched passes;
 the algorithms differ only in how that ensemble is built (separate weights, dropout, or masked views of
 ONE network) and in three rules applied to it at every gradient step:
 
@@ -33,11 +35,13 @@ from stable_baselines3.common.type_aliases import GymEnv, Schedule
 from stable_baselines3.common.vec_env import VecCheckNan
 
 from sb3_omnet.common.checkpoints import CheckpointError, atomic_write, check_model_file
+from sb3_omnet.common.diagnostics import action_gradient_stats, policy_stats
 from sb3_omnet.common.optim import polyak_update_, subnet_step
 from sb3_omnet.common.policies import EnsembleActor, EnsembleCritic, EnsembleSACPolicy
 from sb3_omnet.common.rng import restart_episodes, restore_rng_states
 
 ActorQReduction = Literal["mean", "min"]
+ActorUpdate = Literal["with_critic", "after_critic"]
 
 
 class Batches(NamedTuple):
@@ -49,6 +53,7 @@ class Batches(NamedTuple):
     rewards: th.Tensor
     dones: th.Tensor
     discounts: th.Tensor | float
+    actor_observations: th.Tensor | None = None  # (actor updates, batch, ...): fresh minibatches for the actor
 
 
 class Draws(NamedTuple):
@@ -109,6 +114,12 @@ class EnsembleSAC(SAC):
     :param n_updated_critics: members trained by each critic update (``None``: all)
     :param n_target_critics: the TD target is the min over this many distinct random members (``None``: all)
     :param actor_q_reduction: how the actor loss combines the Q of ALL members: ``"mean"`` or ``"min"``
+    :param actor_update: ``"with_critic"`` (REDQ's reference code): the actor and entropy update uses the minibatch of
+        the critic update it follows and sees the critic before that update's step; ``"after_critic"`` (DroQ's
+        reference code): it runs after the critic's step and the Polyak update, on a minibatch of its own
+    :param diagnostics_interval: every this many actor updates, also log the critic members' action-gradient
+        statistics (:func:`~sb3_omnet.common.diagnostics.action_gradient_stats`: one more batched critic pass);
+        0 never
     :param masked_updates: for masked (subnet) networks, restrict each optimizer step to the trained
         subnet's weights and their optimizer moments (see :func:`sb3_omnet.common.optim.subnet_step`)
     :param on_nonfinite: a non-finite loss (NaN or inf, e.g. from diverging Q values): ``"raise"`` saves the model
@@ -158,6 +169,8 @@ class EnsembleSAC(SAC):
         n_updated_critics: int | None = None,
         n_target_critics: int | None = 2,
         actor_q_reduction: ActorQReduction = "mean",
+        actor_update: ActorUpdate = "with_critic",
+        diagnostics_interval: int = 10,
         masked_updates: bool = True,
         on_nonfinite: Literal["raise", "skip"] = "raise",
         check_env_nan: bool = False,
@@ -216,6 +229,8 @@ class EnsembleSAC(SAC):
         self.n_updated_critics = n_updated_critics
         self.n_target_critics = n_target_critics
         self.actor_q_reduction = actor_q_reduction
+        self.actor_update = actor_update
+        self.diagnostics_interval = diagnostics_interval
         self.masked_updates = masked_updates
         self.on_nonfinite = on_nonfinite
         self.check_env_nan = check_env_nan
@@ -280,13 +295,17 @@ class EnsembleSAC(SAC):
         state_dicts, variables = super()._get_torch_save_params()
         return state_dicts, [*variables, "critic_update_counts", "actor_update_counts"]
 
-    def _sample_batches(self, gradient_steps: int, batch_size: int) -> Batches:
-        """Sample the minibatches of all ``gradient_steps`` in one call and one host-to-device copy."""
+    def _sample_batches(self, gradient_steps: int, batch_size: int, actor_batches: int = 0) -> Batches:
+        """
+        Sample the minibatches of all ``gradient_steps`` in one call and one host-to-device copy, and
+        ``actor_batches`` more observation minibatches for the actor (``actor_update="after_critic"``).
+        """
         assert self.replay_buffer is not None
-        data = self.replay_buffer.sample(gradient_steps * batch_size, env=self._vec_normalize_env)
+        data = self.replay_buffer.sample((gradient_steps + actor_batches) * batch_size, env=self._vec_normalize_env)
+        critic_rows = gradient_steps * batch_size
 
         def split(t: th.Tensor) -> th.Tensor:
-            return t.view(gradient_steps, batch_size, *t.shape[1:])
+            return t[:critic_rows].view(gradient_steps, batch_size, *t.shape[1:])
 
         discounts = self.gamma if data.discounts is None else split(data.discounts)
         assert isinstance(data.observations, th.Tensor) and isinstance(data.next_observations, th.Tensor)
@@ -294,6 +313,10 @@ class EnsembleSAC(SAC):
         def as_float32(obs: th.Tensor) -> th.Tensor:  # what every forward pass would do (float64 Box spaces, MuJoCo's)
             return obs.float() if obs.dtype == th.float64 else obs
 
+        actor_observations = None
+        if actor_batches:
+            rest = as_float32(data.observations[critic_rows:])
+            actor_observations = rest.view(actor_batches, batch_size, *rest.shape[1:])
         return Batches(
             split(as_float32(data.observations)),
             split(data.actions),
@@ -301,6 +324,7 @@ class EnsembleSAC(SAC):
             split(data.rewards),
             split(data.dones),
             discounts,
+            actor_observations,
         )
 
     def _draw_members(self, gradient_steps: int) -> Draws:
@@ -345,17 +369,18 @@ class EnsembleSAC(SAC):
             optimizers.append(self.ent_coef_optimizer)
         self._update_learning_rate(optimizers)
 
-        batches = self._sample_batches(gradient_steps, batch_size)
+        actor_update_due = [(self._n_updates + step + 1) % self.policy_delay == 0 for step in range(gradient_steps)]
+        after_critic = self.actor_update == "after_critic"
+        batches = self._sample_batches(gradient_steps, batch_size, sum(actor_update_due) if after_critic else 0)
         draws = self._draw_members(gradient_steps)
         updated_rows, target_rows, actor_rows = (
             _per_step(rows, gradient_steps) for rows in (draws.updated, draws.target, draws.actor)
         )
         infinite = any(m.infinite for _, m in self.critic.q_net.masked_weights() + self.actor.mlp.masked_weights())
         critic_losses: list[th.Tensor] = []
-        actor_stats: list[th.Tensor] = []  # per actor update: actor loss, entropy-coefficient loss, Q std
+        actor_stats: list[dict[str, th.Tensor]] = []  # per actor update: logger key -> 0-dim tensor
         critic_steps: list[int] = []  # the steps that ran, and those with an actor update (host-side ints)
         actor_steps: list[int] = []
-        actor_update_due = [(self._n_updates + step + 1) % self.policy_delay == 0 for step in range(gradient_steps)]
         # dones exclude time-limit truncations (SB3's buffer), so truncation keeps the bootstrap
         bootstrap = (1 - batches.dones) * batches.discounts  # (G, B, 1): every step's gamma (1 - done) at once
         segment_start, next_actions, next_entropy, ent_coef = 0, th.empty(0), th.empty(0), th.empty(0)  # set at step 0
@@ -393,18 +418,26 @@ class EnsembleSAC(SAC):
             critic_losses.append(critic_loss.detach())
             critic_steps.append(step)
 
-            # actor + entropy update, on this minibatch, with the critic as it was before its step (REDQ)
-            actor_step = actor_update_due[step]
-            if actor_step:
-                subnet = actor_rows[step]
-                actor_stats.append(self._actor_update(obs, subnet, ent_coef))
+            # REDQ: actor + entropy update on this minibatch, with the critic as it was before its step, so the
+            # actor's backward runs between the critic's backward and the critic's optimizer step
+            actor_step, subnet = actor_update_due[step], actor_rows[step]
+            if actor_step and not after_critic:
+                actor_stats.append(self._actor_update(obs, subnet, ent_coef, step))
                 actor_steps.append(step)
 
             self._optimizer_step(self.critic.optimizer, self.critic.q_net, updated)
-            if actor_step:
+            if actor_step and not after_critic:
                 self._optimizer_step(self.actor.optimizer, self.actor.mlp, subnet)
             if (self._n_updates + step + 1) % self.target_update_interval == 0:
                 polyak_update_(self._target_params, self._source_params, self.tau)
+
+            # DroQ: actor + entropy update after the critic's step, on a minibatch of its own
+            if actor_step and after_critic:
+                assert batches.actor_observations is not None
+                actor_obs = batches.actor_observations[sum(actor_update_due[:step])]
+                actor_stats.append(self._actor_update(actor_obs, subnet, ent_coef, step))
+                actor_steps.append(step)
+                self._optimizer_step(self.actor.optimizer, self.actor.mlp, subnet)
 
         self._count_updates(draws, critic_steps, actor_steps)
         self._n_updates += gradient_steps
@@ -464,13 +497,18 @@ class EnsembleSAC(SAC):
             return th.exp(self.log_ent_coef.detach())
         return self.ent_coef_tensor
 
-    def _actor_update(self, obs: th.Tensor, subnet: list[int] | None, ent_coef: th.Tensor) -> th.Tensor:
+    def _actor_update(
+        self, obs: th.Tensor, subnet: list[int] | None, ent_coef: th.Tensor, step: int = 0
+    ) -> dict[str, th.Tensor]:
         """
         Actor loss ``mean(alpha log pi(a|s) - reduce_k Q_k(s, a))`` over ALL critic members in one pass,
         with the critic's parameters detached (no gradient into the critic), then the entropy coefficient.
         Computes the gradients and steps the entropy coefficient; the caller steps the actor.
 
-        :return: actor loss, entropy-coefficient loss and the std of Q across members, stacked
+        :param step: the gradient step within this ``train`` call (decides whether the diagnostics are due)
+        :return: logger key -> 0-dim tensor: the losses, the std of Q across members, the policy's
+            statistics (:func:`~sb3_omnet.common.diagnostics.policy_stats`) and, every ``diagnostics_interval``
+            actor updates, the members' action-gradient statistics
         """
         actions_pi, log_prob = self.actor.action_log_prob(obs, subnet)
         q_pi = self.critic.all_q_values(obs, actions_pi, detach=True)
@@ -486,8 +524,15 @@ class EnsembleSAC(SAC):
             self.ent_coef_optimizer.zero_grad(set_to_none=True)
             ent_coef_loss.backward()
             self.ent_coef_optimizer.step()
-        q_std = q_pi.detach().std(dim=0).mean() if q_pi.shape[0] > 1 else th.zeros((), device=self.device)
-        return th.stack([actor_loss.detach(), ent_coef_loss.detach(), q_std])
+        stats = {"actor_loss": actor_loss.detach(), **policy_stats(log_prob, self.actor.action_dist)}
+        if self.ent_coef_optimizer is not None:
+            stats["ent_coef_loss"] = ent_coef_loss.detach()
+        if q_pi.shape[0] > 1:
+            stats["q_std"] = q_pi.detach().std(dim=0).mean()
+        actor_update_index = (self._n_updates + step + 1) // self.policy_delay - 1
+        if self.diagnostics_interval and actor_update_index % self.diagnostics_interval == 0:
+            stats.update(action_gradient_stats(self.critic, obs, actions_pi, self.actor_q_reduction))
+        return {f"train/{key}": value for key, value in stats.items()}
 
     def _count_updates(self, draws: Draws, critic_steps: list[int], actor_steps: list[int]) -> None:
         """Add this env step's trained members to the update counters (steps skipped as non-finite excluded)."""
@@ -504,40 +549,41 @@ class EnsembleSAC(SAC):
                 rows = rows[th.as_tensor(steps)]
             counts += th.bincount(rows.flatten(), minlength=len(counts)).to(counts.device)
 
-    def _log_train(self, critic_losses: list[th.Tensor], actor_stats: list[th.Tensor]) -> None:
-        """Log the env step's statistics with ONE device-to-host copy, and stop on a non-finite loss."""
-        nan = th.full((1,), float("nan"), device=self.device)
-        parts = [th.stack(critic_losses).mean().view(1) if critic_losses else nan, self._ent_coef().view(1).float()]
-        if actor_stats:
-            parts.append(th.stack(actor_stats).mean(dim=0))
-        parts += [self.critic_update_counts.float(), self.actor_update_counts.float()]
+    def _log_train(self, critic_losses: list[th.Tensor], actor_stats: list[dict[str, th.Tensor]]) -> None:
+        """
+        Log the env step's statistics with ONE device-to-host copy, and stop on a non-finite loss. Each actor
+        statistic is the mean over the actor updates that computed it.
+        """
+        nan = th.full((), float("nan"), device=self.device)
+        scalars = {
+            "train/critic_loss": th.stack(critic_losses).mean() if critic_losses else nan,
+            "train/ent_coef": self._ent_coef().view(()).float(),
+        }
+        for key in dict.fromkeys(key for stats in actor_stats for key in stats):
+            scalars[key] = th.stack([stats[key] for stats in actor_stats if key in stats]).mean()
+        n_critic = self.critic.n_members
+        parts = [th.stack(list(scalars.values())), self.critic_update_counts.float(), self.actor_update_counts.float()]
         values = th.cat(parts).cpu().tolist()
+        logged = dict(zip(scalars, values))
+        critic_counts, actor_counts = values[len(scalars) : len(scalars) + n_critic], values[len(scalars) + n_critic :]
         if self.on_nonfinite == "raise":
-            named = [("critic loss", values[0]), ("entropy coefficient", values[1])]
-            if actor_stats:
-                named.append(("actor loss", values[2]))
-            for quantity, value in named:
+            checked = {"critic_loss": "critic loss", "ent_coef": "entropy coefficient", "actor_loss": "actor loss"}
+            for key, quantity in checked.items():
+                value = logged.get(f"train/{key}", 0.0)
                 if not np.isfinite(value):
                     self._stop_on_nonfinite(quantity, value)
         if self.skipped_updates:
             self.logger.record("train/skipped_updates", self.skipped_updates)
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
-        self.logger.record("train/critic_loss", values[0])
-        self.logger.record("train/ent_coef", values[1])
-        offset = 2
-        if actor_stats:
-            self.logger.record("train/actor_loss", values[2])
-            if self.ent_coef_optimizer is not None:
-                self.logger.record("train/ent_coef_loss", values[3])
-            if self.critic.n_members > 1:
-                self.logger.record("train/q_std", values[4])
-            offset = 5
-        n_critic = self.critic.n_members
+        for key, value in logged.items():
+            self.logger.record(key, value)
+        if isinstance(self.target_entropy, float) and self.ent_coef_optimizer is not None:
+            self.logger.record("train/target_entropy", self.target_entropy)
         if self.n_updated_critics is not None and self.n_updated_critics < n_critic:
-            for k, count in enumerate(values[offset : offset + n_critic]):
+            for k, count in enumerate(critic_counts):
                 self.logger.record(f"subnets/critic_updates_{k}", count)
         if self.actor.has_subnets:
-            for k, count in enumerate(values[offset + n_critic :]):
+            for k, count in enumerate(actor_counts):
                 self.logger.record(f"subnets/actor_updates_{k}", count)
 
 
@@ -576,6 +622,10 @@ def check_algorithm_args(args: dict[str, Any]) -> None:
         _check(value is None or (_is_int(value) and value >= 1), name, value, "use an int >= 1, or None for all members")
     reduction = args["actor_q_reduction"]
     _check(reduction in ("mean", "min"), "actor_q_reduction", reduction, "use 'mean' or 'min'")
+    order = args["actor_update"]
+    _check(order in ("with_critic", "after_critic"), "actor_update", order, "use 'with_critic' or 'after_critic'")
+    interval = args["diagnostics_interval"]
+    _check(_is_int(interval) and interval >= 0, "diagnostics_interval", interval, "use an int >= 0 (0: never)")
     _check(isinstance(args["masked_updates"], bool), "masked_updates", args["masked_updates"], "use True or False")
     _check(args["on_nonfinite"] in ("raise", "skip"), "on_nonfinite", args["on_nonfinite"], "use 'raise' or 'skip'")
     _check(isinstance(args["check_env_nan"], bool), "check_env_nan", args["check_env_nan"], "use True or False")

@@ -11,13 +11,18 @@ outputs of shape ``(K, B, out)``.
 import inspect
 import math
 from itertools import pairwise
-from typing import cast
+from typing import Literal, cast
 
 import torch as th
 from torch import nn
 from torch.nn import functional as F
 
 from sb3_omnet.common.masks import Members, SubnetMasks, member_rows
+
+#: ``"torch"``: torch.nn.Linear's initialisation (SB3's MLPs); ``"xavier"``: Xavier-uniform weights (gain 1) and
+#: zero biases, the initialisation of REDQ's and DroQ's reference code
+Init = Literal["torch", "xavier"]
+INITS = ("torch", "xavier")
 
 
 def _uniform_(tensor: th.Tensor, fan_in: int) -> th.Tensor:
@@ -27,10 +32,18 @@ def _uniform_(tensor: th.Tensor, fan_in: int) -> th.Tensor:
 
 
 class MemberLinear(nn.Module):
-    """A linear layer with one weight matrix per ensemble member, possibly shared."""
+    """
+    A linear layer with one weight matrix per ensemble member, possibly shared.
+
+    ``init`` (see :data:`Init`) is how :meth:`reset_parameters` draws the weights; ``heads`` says that the
+    output is that many equal heads side by side (SB3's actor: mean and log-std), each initialised as a layer
+    of its own, so that Xavier's fan-out is one head's.
+    """
 
     in_features: int
     out_features: int
+    init: Init = "torch"
+    heads: int = 1
 
     weight: nn.Parameter
     bias: nn.Parameter
@@ -42,6 +55,11 @@ class MemberLinear(nn.Module):
     @th.no_grad()
     def reset_parameters(self) -> None:
         """Draw fresh weights and biases (masks, if any, are kept)."""
+        if self.init == "xavier":  # the dense layer's fans, whether its members are stacked or masked views
+            bound = math.sqrt(6.0 / (self.in_features + self.out_features // self.heads))
+            nn.init.uniform_(self.weight, -bound, bound)
+            nn.init.zeros_(self.bias)
+            return
         _uniform_(self.weight, self.in_features)
         _uniform_(self.bias, self.in_features)
 
@@ -79,11 +97,13 @@ class StackedLinear(MemberLinear):
     :param in_features: input size
     :param out_features: output size
     :param n_members: number of independent members (1 gives an ordinary dense layer)
+    :param init: weight initialisation (:data:`Init`)
+    :param heads: equal output heads side by side, each initialised as a layer of its own
     """
 
-    def __init__(self, in_features: int, out_features: int, n_members: int = 1) -> None:
+    def __init__(self, in_features: int, out_features: int, n_members: int = 1, init: Init = "torch", heads: int = 1) -> None:
         super().__init__()
-        self.in_features, self.out_features = in_features, out_features
+        self.in_features, self.out_features, self.init, self.heads = in_features, out_features, init, heads
         self.weight = nn.Parameter(th.empty(n_members, in_features, out_features))
         self.bias = nn.Parameter(th.empty(n_members, 1, out_features))
         self.reset_parameters()
@@ -100,7 +120,8 @@ class StackedLinear(MemberLinear):
         return (weight[0], bias[0]) if weight.shape[0] == 1 else (weight, bias)
 
     def extra_repr(self) -> str:
-        return f"in_features={self.in_features}, out_features={self.out_features}, n_members={self.n_members}"
+        sizes = f"in_features={self.in_features}, out_features={self.out_features}"
+        return f"{sizes}, n_members={self.n_members}, init={self.init}"
 
 
 class MaskedLinear(MemberLinear):
@@ -113,11 +134,21 @@ class MaskedLinear(MemberLinear):
     :param out_features: output size
     :param n_subnets: number of subnetworks, or ``None`` for a fresh mask at every forward pass
     :param sparsity: probability that a weight is outside a given subnet
+    :param init: weight initialisation (:data:`Init`) of the shared weight matrix, with the dense layer's fans
+    :param heads: equal output heads side by side, each initialised as a layer of its own
     """
 
-    def __init__(self, in_features: int, out_features: int, n_subnets: int | None, sparsity: float) -> None:
+    def __init__(
+        self,
+        in_features: int,
+        out_features: int,
+        n_subnets: int | None,
+        sparsity: float,
+        init: Init = "torch",
+        heads: int = 1,
+    ) -> None:
         super().__init__()
-        self.in_features, self.out_features = in_features, out_features
+        self.in_features, self.out_features, self.init, self.heads = in_features, out_features, init, heads
         self.subnet_masks = SubnetMasks((in_features, out_features), n_subnets, sparsity)
         self.weight = nn.Parameter(th.empty(in_features, out_features))
         self.bias = nn.Parameter(th.empty(1, out_features))
@@ -137,7 +168,7 @@ class MaskedLinear(MemberLinear):
         return weight * (masks[0] if masks.shape[0] == 1 else masks), bias
 
     def extra_repr(self) -> str:
-        return f"in_features={self.in_features}, out_features={self.out_features}"
+        return f"in_features={self.in_features}, out_features={self.out_features}, init={self.init}"
 
 
 class MemberLayerNorm(nn.Module):
@@ -182,6 +213,8 @@ class EnsembleMLP(nn.Module):
     :param layer_norm: add layer normalisation to every hidden layer
     :param dropout: dropout probability of every hidden layer (0 disables it)
     :param activation_fn: activation of the hidden layers
+    :param init: weight initialisation (:data:`Init`)
+    :param out_heads: the output is that many equal heads side by side, each initialised as a layer of its own
     """
 
     def __init__(
@@ -194,13 +227,18 @@ class EnsembleMLP(nn.Module):
         layer_norm: bool = False,
         dropout: float = 0.0,
         activation_fn: type[nn.Module] = nn.ReLU,
+        init: Init = "torch",
+        out_heads: int = 1,
     ) -> None:
         super().__init__()
         sizes = [in_dim, *net_arch, out_dim]
+        heads = [1] * len(net_arch) + [out_heads]
         if subnets is None:
-            linears: list[MemberLinear] = [StackedLinear(i, o, n_members) for i, o in pairwise(sizes)]
+            linears: list[MemberLinear] = [
+                StackedLinear(i, o, n_members, init, h) for (i, o), h in zip(pairwise(sizes), heads)
+            ]
         else:
-            linears = [MaskedLinear(i, o, *subnets) for i, o in pairwise(sizes)]
+            linears = [MaskedLinear(i, o, *subnets, init, h) for (i, o), h in zip(pairwise(sizes), heads)]
         self.linears = nn.ModuleList(linears)
         # shared networks share their LayerNorm too: one affine transform for all subnets
         norm_sets = n_members if subnets is None else 1

@@ -15,7 +15,7 @@ from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from stable_baselines3.sac.policies import LOG_STD_MAX, LOG_STD_MIN, SACPolicy
 from torch import nn
 
-from sb3_omnet.common.layers import EnsembleMLP, MemberLayerNorm, MemberLinear
+from sb3_omnet.common.layers import INITS, EnsembleMLP, Init, MemberLayerNorm, MemberLinear
 from sb3_omnet.common.masks import Members
 
 EvalSubnets = Literal["mean", "per_episode", "current"]
@@ -39,6 +39,7 @@ class EnsembleCritic(BaseModel):
     :param subnets: ``(n_subnets, sparsity)``: the members are masked views of one network
     :param layer_norm: layer normalisation in every hidden layer
     :param dropout: dropout probability in every hidden layer (DroQ)
+    :param init: weight initialisation (:data:`~sb3_omnet.common.layers.Init`)
     :param share_features_extractor: accepted for SB3 compatibility, must be False
     """
 
@@ -57,6 +58,7 @@ class EnsembleCritic(BaseModel):
         subnets: SubnetSpec | None = None,
         layer_norm: bool = False,
         dropout: float = 0.0,
+        init: Init = "torch",
         share_features_extractor: bool = False,
     ) -> None:
         super().__init__(
@@ -72,6 +74,7 @@ class EnsembleCritic(BaseModel):
             layer_norm=layer_norm,
             dropout=dropout,
             activation_fn=activation_fn,
+            init=init,
         )
 
     @property
@@ -117,6 +120,8 @@ class EnsembleActor(BasePolicy):
     :param subnets: ``(n_subnets, sparsity)`` for a subnet actor, ``None`` for a dense one
     :param layer_norm: layer normalisation in every hidden layer
     :param eval_subnets: which subnet(s) :meth:`predict` uses outside rollouts
+    :param init: weight initialisation (:data:`~sb3_omnet.common.layers.Init`); the mean and log-std heads are
+        initialised as two layers
     """
 
     action_space: spaces.Box
@@ -133,6 +138,7 @@ class EnsembleActor(BasePolicy):
         subnets: SubnetSpec | None = None,
         layer_norm: bool = False,
         eval_subnets: EvalSubnets = "mean",
+        init: Init = "torch",
     ) -> None:
         super().__init__(
             observation_space,
@@ -144,7 +150,14 @@ class EnsembleActor(BasePolicy):
         self.action_dim = get_action_dim(action_space)
         # one output layer for mean and log-std: the same as SB3's two heads, masked element-wise alike
         self.mlp = EnsembleMLP(
-            features_dim, 2 * self.action_dim, net_arch, subnets=subnets, layer_norm=layer_norm, activation_fn=activation_fn
+            features_dim,
+            2 * self.action_dim,
+            net_arch,
+            subnets=subnets,
+            layer_norm=layer_norm,
+            activation_fn=activation_fn,
+            init=init,
+            out_heads=2,
         )
         self.action_dist = SquashedDiagGaussianDistribution(self.action_dim)
         self.eval_subnets = eval_subnets
@@ -276,6 +289,8 @@ class EnsembleSACPolicy(SACPolicy):
     :param actor_layer_norm: layer normalisation in the actor (``None``: as ``layer_norm``)
     :param dropout: dropout probability in the critic's hidden layers (DroQ)
     :param eval_subnets: what a subnet actor's ``predict`` uses outside training rollouts (see :class:`EnsembleActor`)
+    :param init: weight initialisation of actor and critic: ``"torch"`` (torch.nn.Linear's, as SB3) or ``"xavier"``
+        (Xavier-uniform weights, zero biases, as REDQ's and DroQ's reference code)
     :param features_extractor_class: features extractor (flattening by default)
     :param features_extractor_kwargs: its keyword arguments
     :param normalize_images: whether to divide image observations by 255
@@ -302,6 +317,7 @@ class EnsembleSACPolicy(SACPolicy):
         actor_layer_norm: bool | None = None,
         dropout: float = 0.0,
         eval_subnets: EvalSubnets = "mean",
+        init: Init = "torch",
         features_extractor_class: type[BaseFeaturesExtractor] = FlattenExtractor,
         features_extractor_kwargs: dict[str, Any] | None = None,
         normalize_images: bool = True,
@@ -310,6 +326,8 @@ class EnsembleSACPolicy(SACPolicy):
         **kwargs: Any,
     ) -> None:
         check_policy_args(observation_space, action_space, net_arch, n_critics, layer_norm, dropout, eval_subnets, kwargs)
+        if init not in INITS:
+            raise ValueError(f"init={init!r} is not allowed: use one of {INITS}")
         if actor_layer_norm is not None and not isinstance(actor_layer_norm, bool):
             raise ValueError(f"actor_layer_norm={actor_layer_norm!r} is not allowed: use True, False or None")
         if optimizer_kwargs is None and optimizer_class in (th.optim.Adam, th.optim.AdamW):
@@ -322,6 +340,7 @@ class EnsembleSACPolicy(SACPolicy):
             layer_norm=layer_norm,
             actor_layer_norm=actor_layer_norm,
             dropout=dropout,
+            init=init,
         )
         self._eval_subnets: EvalSubnets = eval_subnets
         super().__init__(
@@ -346,6 +365,7 @@ class EnsembleSACPolicy(SACPolicy):
             subnets=self._ensemble_kwargs["actor_subnets"],
             layer_norm=self._ensemble_kwargs["layer_norm"] if layer_norm is None else layer_norm,
             eval_subnets=self._eval_subnets,
+            init=self._ensemble_kwargs["init"],
         ).to(self.device)
 
     def make_critic(self, features_extractor: BaseFeaturesExtractor | None = None) -> EnsembleCritic:  # type: ignore[override]
@@ -354,6 +374,7 @@ class EnsembleSACPolicy(SACPolicy):
             subnets=self._ensemble_kwargs["critic_subnets"],
             layer_norm=self._ensemble_kwargs["layer_norm"],
             dropout=self._ensemble_kwargs["dropout"],
+            init=self._ensemble_kwargs["init"],
         )
         return EnsembleCritic(**kwargs).to(self.device)
 

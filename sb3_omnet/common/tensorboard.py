@@ -20,6 +20,12 @@ LAYOUT: dict[str, dict[str, list]] = {
         "Q spread across critics / subnets": ["Multiline", [r"train/q_std"]],
         "Q bias": ["Multiline", [r"bias/.*"]],
     },
+    "Policy": {
+        "policy entropy and its target": ["Multiline", [r"train/entropy", r"train/target_entropy"]],
+        "action std and saturated fraction": ["Multiline", [r"train/action_std", r"train/saturated_actions"]],
+        "action-gradient of the Q the actor maximises": ["Multiline", [r"train/q_grad_norm"]],
+        "agreement of the members' action-gradients": ["Multiline", [r"train/q_grad_ratio", r"train/q_grad_cosine"]],
+    },
     "Subnets": {
         "critic subnet updates": ["Multiline", [r"subnets/critic_updates_\d+"]],
         "actor subnet updates": ["Multiline", [r"subnets/actor_updates_\d+"]],

@@ -1,10 +1,12 @@
 """DroQ and Sin-DroQ (Hiraoka et al. 2022, "Dropout Q-Functions for Doubly Efficient RL")."""
 
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.type_aliases import GymEnv
 
 from sb3_omnet.droq.policies import DroQPolicy, SinDroQPolicy
+from sb3_omnet.sac20.policies import SAC20Policy
 from sb3_omnet.sac20.sac20 import SAC20
 
 
@@ -14,7 +16,9 @@ class DroQ(SAC20):
     hidden layers are Linear -> Dropout -> LayerNorm -> ReLU. Dropout is active in the TD target (the target
     critic runs in training mode) and in the actor loss, which uses the MEAN of the two critics. The dropout rate is a policy
     kwarg (``policy_kwargs=dict(dropout=0.01)``, DroQ's default); the paper's per-environment rates are in
-    ``sb3_omnet/hyperparams/droq.yml``.
+    ``sb3_omnet/hyperparams/droq.yml``. As in DroQ's reference code (``code/agent.py``, ``learn``), the actor and
+    entropy update runs after the critic updates, on a minibatch of its own (``actor_update="after_critic"``;
+    ``"with_critic"`` gives REDQ's order, which DroQ's REDQ-codebase variant keeps).
 
     :param policy: ``"MlpPolicy"`` or a policy class
     :param env: the environment or its registered id
@@ -22,6 +26,10 @@ class DroQ(SAC20):
     """
 
     policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": DroQPolicy}
+
+    def __init__(self, policy: str | type[SAC20Policy], env: GymEnv | str, **kwargs: Any) -> None:
+        kwargs.setdefault("actor_update", "after_critic")
+        super().__init__(policy, env, **kwargs)
 
 
 class SinDroQ(DroQ):

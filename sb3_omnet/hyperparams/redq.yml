@@ -1,6 +1,8 @@
 # REDQ: 10 critics, TD target = min over a random subset of 2, actor on the mean of all 10, replay ratio 20,
-# policy delay 20. Target entropy: the REDQ reference code's default ("mbpo") on the paper's four envs,
-# SAC's -action_dim elsewhere. Keys are gymnasium env ids; "default" serves any other Box env.
+# policy delay 20. Keys are gymnasium env ids; "default" serves any other Box env.
+# On the paper's four MuJoCo envs, the baseline code's defaults (the paper keeps every unnamed hyperparameter at
+# them; sources in docs/presets.md): MBPO's target entropies from REDQ's redq/algos/core.py (lines 11-13) and
+# Xavier-uniform weights with zero biases (core.py, weights_init_, lines 18-22).
 Hopper-v4: &paper
   n_timesteps: 300000
   policy: 'MlpPolicy'
@@ -10,8 +12,8 @@ Hopper-v4: &paper
   gradient_steps: 20
   policy_delay: 20
   n_target_critics: 2
+  policy_kwargs: "dict(init='xavier', n_critics=10, net_arch=[256, 256])"
   target_entropy: -1.0
-  policy_kwargs: "dict(n_critics=10, net_arch=[256, 256])"
 Walker2d-v4:
   <<: *paper
   target_entropy: -3.0
@@ -23,16 +25,19 @@ Humanoid-v4:
   target_entropy: -2.0
 PointMaze2D-v0:
   <<: *paper
-  target_entropy: 'auto'
   n_timesteps: 30000
   learning_starts: 1000
   # every position reached, for the visitation maps (sb3-omnet maze-visitation)
   callback: sb3_omnet.analysis.visitation.PositionRecorder
+  policy_kwargs: "dict(n_critics=10, net_arch=[256, 256])"
+  target_entropy: 'auto'
 Pendulum-v1:
   <<: *paper
-  target_entropy: 'auto'
   learning_starts: 1000
   n_timesteps: 5000
+  policy_kwargs: "dict(n_critics=10, net_arch=[256, 256])"
+  target_entropy: 'auto'
 default:
   <<: *paper
+  policy_kwargs: "dict(n_critics=10, net_arch=[256, 256])"
   target_entropy: 'auto'

@@ -1,5 +1,8 @@
 # SAC (Stable-Baselines3's own), replay ratio 1: the paper's plain SAC baseline.
 # Keys are gymnasium env ids; "default" serves any other Box env.
+# On the paper's four MuJoCo envs, the baseline code's defaults (the paper keeps every unnamed hyperparameter at
+# them; sources in docs/presets.md): MBPO's target entropies from REDQ's redq/algos/core.py (lines 11-13).
+# SB3's SAC policy keeps torch's initialisation (it has no init option).
 Hopper-v4: &paper
   n_timesteps: 300000
   policy: 'MlpPolicy'
@@ -8,17 +11,28 @@ Hopper-v4: &paper
   learning_rate: 3.0e-4
   gradient_steps: 1
   train_freq: 1
-Walker2d-v4: *paper
-Ant-v4: *paper
-Humanoid-v4: *paper
+  target_entropy: -1.0
+Walker2d-v4:
+  <<: *paper
+  target_entropy: -3.0
+Ant-v4:
+  <<: *paper
+  target_entropy: -4.0
+Humanoid-v4:
+  <<: *paper
+  target_entropy: -2.0
 PointMaze2D-v0:
   <<: *paper
   n_timesteps: 30000
   learning_starts: 1000
   # every position reached, for the visitation maps (sb3-omnet maze-visitation)
   callback: sb3_omnet.analysis.visitation.PositionRecorder
+  target_entropy: 'auto'
 Pendulum-v1:
   <<: *paper
   n_timesteps: 5000
   learning_starts: 1000
-default: *paper
+  target_entropy: 'auto'
+default:
+  <<: *paper
+  target_entropy: 'auto'

@@ -1,6 +1,9 @@
 # Sin-DroQ: DroQ with ONE dropout critic, replay ratio 20, policy delay 20.
 # Dropout rates per env: the OMNet paper's Appendix C; DroQ's default 0.01 elsewhere.
 # Keys are gymnasium env ids; "default" serves any other Box env.
+# On the paper's four MuJoCo envs, the baseline code's defaults (the paper keeps every unnamed hyperparameter at
+# them; sources in docs/presets.md): MBPO's target entropies from REDQ's redq/algos/core.py (lines 11-13) and
+# Xavier-uniform weights with zero biases (core.py, weights_init_, lines 18-22).
 Hopper-v4: &paper
   n_timesteps: 300000
   policy: 'MlpPolicy'
@@ -9,16 +12,20 @@ Hopper-v4: &paper
   learning_rate: 3.0e-4
   gradient_steps: 20
   policy_delay: 20
-  policy_kwargs: "dict(n_critics=1, dropout=0.001, layer_norm=True, net_arch=[256, 256])"
+  policy_kwargs: "dict(init='xavier', n_critics=1, dropout=0.001, layer_norm=True, net_arch=[256, 256])"
+  target_entropy: -1.0
 Walker2d-v4:
   <<: *paper
-  policy_kwargs: "dict(n_critics=1, dropout=0.01, layer_norm=True, net_arch=[256, 256])"
+  policy_kwargs: "dict(init='xavier', n_critics=1, dropout=0.01, layer_norm=True, net_arch=[256, 256])"
+  target_entropy: -3.0
 Ant-v4:
   <<: *paper
-  policy_kwargs: "dict(n_critics=1, dropout=0.1, layer_norm=True, net_arch=[256, 256])"
+  policy_kwargs: "dict(init='xavier', n_critics=1, dropout=0.1, layer_norm=True, net_arch=[256, 256])"
+  target_entropy: -4.0
 Humanoid-v4:
   <<: *paper
-  policy_kwargs: "dict(n_critics=1, dropout=0.01, layer_norm=True, net_arch=[256, 256])"
+  policy_kwargs: "dict(init='xavier', n_critics=1, dropout=0.01, layer_norm=True, net_arch=[256, 256])"
+  target_entropy: -2.0
 PointMaze2D-v0:
   <<: *paper
   n_timesteps: 30000
@@ -26,11 +33,14 @@ PointMaze2D-v0:
   policy_kwargs: "dict(n_critics=1, dropout=0.01, layer_norm=True, net_arch=[256, 256])"
   # every position reached, for the visitation maps (sb3-omnet maze-visitation)
   callback: sb3_omnet.analysis.visitation.PositionRecorder
+  target_entropy: 'auto'
 Pendulum-v1:
   <<: *paper
   learning_starts: 1000
   policy_kwargs: "dict(n_critics=1, dropout=0.01, layer_norm=True, net_arch=[256, 256])"
   n_timesteps: 5000
+  target_entropy: 'auto'
 default:
   <<: *paper
   policy_kwargs: "dict(n_critics=1, dropout=0.01, layer_norm=True, net_arch=[256, 256])"
+  target_entropy: 'auto'

@@ -1,5 +1,8 @@
 # SR-Sin-SAC: SR-SAC with ONE critic.
 # Keys are gymnasium env ids; "default" serves any other Box env.
+# On the paper's four MuJoCo envs, the baseline code's defaults (the paper keeps every unnamed hyperparameter at
+# them; sources in docs/presets.md): MBPO's target entropies from REDQ's redq/algos/core.py (lines 11-13) and
+# Xavier-uniform weights with zero biases (core.py, weights_init_, lines 18-22).
 Hopper-v4: &paper
   n_timesteps: 300000
   policy: 'MlpPolicy'
@@ -9,18 +12,32 @@ Hopper-v4: &paper
   gradient_steps: 20
   policy_delay: 20
   reset_interval: 100000
-  policy_kwargs: "dict(net_arch=[256, 256])"
-Walker2d-v4: *paper
-Ant-v4: *paper
-Humanoid-v4: *paper
+  policy_kwargs: "dict(init='xavier', net_arch=[256, 256])"
+  target_entropy: -1.0
+Walker2d-v4:
+  <<: *paper
+  target_entropy: -3.0
+Ant-v4:
+  <<: *paper
+  target_entropy: -4.0
+Humanoid-v4:
+  <<: *paper
+  target_entropy: -2.0
 PointMaze2D-v0:
   <<: *paper
   n_timesteps: 30000
   learning_starts: 1000
   # every position reached, for the visitation maps (sb3-omnet maze-visitation)
   callback: sb3_omnet.analysis.visitation.PositionRecorder
+  policy_kwargs: "dict(net_arch=[256, 256])"
+  target_entropy: 'auto'
 Pendulum-v1:
   <<: *paper
   n_timesteps: 5000
   learning_starts: 1000
-default: *paper
+  policy_kwargs: "dict(net_arch=[256, 256])"
+  target_entropy: 'auto'
+default:
+  <<: *paper
+  policy_kwargs: "dict(net_arch=[256, 256])"
+  target_entropy: 'auto'

@@ -36,6 +36,8 @@ class OMNetSAC(EnsembleSAC):
     :param policy: ``"OMNetSACPolicy"`` (alias ``"MlpPolicy"``) or a policy class
     :param env: the environment or its registered id
     :param n_target_subnets: the TD target is the min over this many distinct random subnets (the paper: 2)
+    :param n_updated_subnets: how many distinct random critic subnets each gradient step trains (the paper: 1);
+        more is an ablation, with the sum of their MSE losses as REDQ's critics have
     :param masked_updates: True (default): each optimizer step changes only the trained subnet's weights and
         their Adam moments; False: plain Adam, whose moments also move weights outside the subnet
     :param kwargs: every other argument of :class:`~sb3_omnet.common.ensemble_sac.EnsembleSAC`
@@ -50,18 +52,20 @@ class OMNetSAC(EnsembleSAC):
         policy: str | type[OMNetSACPolicy],
         env: GymEnv | str,
         n_target_subnets: int = 2,
+        n_updated_subnets: int = 1,
         masked_updates: bool = True,
         **kwargs: Any,
     ) -> None:
         for fixed in ("n_updated_critics", "n_target_critics", "actor_q_reduction"):
             if fixed in kwargs:
-                raise ValueError(f"{fixed} is fixed by OMNet; use n_target_subnets to change the TD target")
-        if isinstance(n_target_subnets, bool) or not isinstance(n_target_subnets, int) or n_target_subnets < 1:
-            raise ValueError(f"n_target_subnets={n_target_subnets!r} is not allowed: use an int >= 1 (the paper: 2)")
+                raise ValueError(f"{fixed} is fixed by OMNet; use n_target_subnets or n_updated_subnets")
+        for name, value, paper in (("n_target_subnets", n_target_subnets, 2), ("n_updated_subnets", n_updated_subnets, 1)):
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ValueError(f"{name}={value!r} is not allowed: use an int >= 1 (the paper: {paper})")
         super().__init__(
             policy,
             env,
-            n_updated_critics=1,
+            n_updated_critics=n_updated_subnets,
             n_target_critics=n_target_subnets,
             actor_q_reduction="mean",
             masked_updates=masked_updates,
@@ -72,12 +76,16 @@ class OMNetSAC(EnsembleSAC):
         try:
             super()._setup_model()
         except ValueError as error:
-            if "n_target_critics" in str(error):
-                n_subnets = self.policy_kwargs.get("n_subnets", 5)
-                raise ValueError(
-                    f"n_target_subnets={self.n_target_critics} is not allowed with n_subnets={n_subnets}: "
-                    "the TD target needs that many distinct subnets (use n_target_subnets <= n_subnets)"
-                ) from None
+            n_subnets = self.policy_kwargs.get("n_subnets", 5)
+            for core, name, value in (
+                ("n_target_critics", "n_target_subnets", self.n_target_critics),
+                ("n_updated_critics", "n_updated_subnets", self.n_updated_critics),
+            ):
+                if core in str(error):
+                    raise ValueError(
+                        f"{name}={value} is not allowed with n_subnets={n_subnets}: "
+                        f"it needs that many distinct subnets (use {name} <= n_subnets)"
+                    ) from None
             raise
         self.rollout_episode_counts = np.zeros(self.actor.n_subnets, dtype=np.int64)
         self._draw_rollout_subnets()

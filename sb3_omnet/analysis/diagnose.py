@@ -1,0 +1,118 @@
+"""
+``sb3-omnet diagnose RUN``: the policy diagnostics of a run's checkpoints, on observations from its replay buffer,
+beside its evaluation returns: the numbers a training logs at its actor updates, for runs that did not log them and
+at exactly the env steps chosen.
+"""
+
+import re
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch as th
+
+from sb3_omnet.common.diagnostics import action_gradient_stats, policy_stats
+from sb3_omnet.common.ensemble_sac import EnsembleSAC
+
+COLUMNS = (
+    ("train/ent_coef", "ent_coef"),
+    ("train/entropy", "entropy"),
+    ("train/target_entropy", "target"),
+    ("train/action_std", "action std"),
+    ("train/saturated_actions", "saturated"),
+    ("train/q_grad_norm", "dQ/da norm"),
+    ("train/q_grad_ratio", "ratio to members'"),
+    ("train/q_grad_cosine", "members' cosine"),
+)
+
+
+def model_diagnostics(model: EnsembleSAC, observations: th.Tensor) -> dict[str, float]:
+    """
+    The statistics an actor update of ``model`` logs, computed on ``observations`` and averaged over the actor's
+    subnets (a training step logs one random subnet's).
+
+    :param model: a model of this package
+    :param observations: observations, batch first
+    :return: logger-style keys (``train/entropy``, ...) with float values, with ``train/ent_coef`` and
+        ``train/target_entropy``
+    """
+    actor = model.actor
+    model.policy.set_training_mode(True)  # as in training: DroQ's dropout stays on
+    per_subnet = []
+    for subnet in range(actor.n_subnets) if actor.has_subnets else [None]:
+        with th.no_grad():
+            actions, log_prob = actor.action_log_prob(observations, None if subnet is None else [subnet])
+        stats = policy_stats(log_prob, actor.action_dist)
+        stats.update(action_gradient_stats(model.critic, observations, actions, model.actor_q_reduction))
+        per_subnet.append(stats)
+    result = {f"train/{key}": float(th.stack([s[key] for s in per_subnet]).mean()) for key in per_subnet[0]}
+    result["train/ent_coef"] = float(model._ent_coef())
+    result["train/target_entropy"] = float(model.target_entropy) if isinstance(model.target_entropy, float) else np.nan
+    return result
+
+
+def buffer_observations(buffer: Any, env_steps: int, n: int, rng: np.random.Generator) -> th.Tensor:
+    """
+    ``n`` observations drawn uniformly from the first ``env_steps`` transitions of a replay buffer: what the
+    buffer held at that step, if it never wrapped around.
+    """
+    rows = env_steps // buffer.n_envs
+    if buffer.full or rows > buffer.pos:
+        raise ValueError(f"the replay buffer holds {buffer.pos * buffer.n_envs} transitions, fewer than {env_steps}")
+    held = buffer.observations[:rows].reshape(rows * buffer.n_envs, *buffer.obs_shape)
+    return th.as_tensor(held[rng.integers(len(held), size=n)], dtype=th.float32)
+
+
+def checkpoint_steps(path: Path) -> int:
+    return int(re.findall(r"_(\d+)_steps", path.name)[0])
+
+
+def diagnose_run(
+    run: Path, algorithm: type[EnsembleSAC], steps: list[int] | None = None, n: int = 2560, seed: int = 0
+) -> dict[int, dict[str, float]]:
+    """
+    :param run: a run folder with checkpoints (``rl_model_<N>_steps.zip``) and a replay buffer saved at or after the last
+    :param algorithm: the class that trained it
+    :param steps: env steps to report (default: every checkpoint)
+    :param n: observations per checkpoint
+    :param seed: seed of the draw of observations and of the policy's samples
+    :return: env step -> diagnostics (with ``eval/mean_reward`` where an evaluation ran at that step)
+    """
+    checkpoints = {checkpoint_steps(p): p for p in run.glob("rl_model_*_steps.zip")}
+    buffers = sorted(run.glob("rl_model_replay_buffer_*_steps.pkl"), key=checkpoint_steps)
+    if not checkpoints or not buffers:
+        raise ValueError(f"{run}: needs checkpoints and a replay buffer (train with --save-freq)")
+    if list(run.glob("**/vecnormalize.pkl")):
+        raise ValueError(f"{run}: observations are normalised (VecNormalize), which diagnose does not support")
+    chosen = sorted(checkpoints) if steps is None else steps
+    missing = sorted(set(chosen) - set(checkpoints))
+    if missing:
+        raise ValueError(f"{run}: no checkpoint at env steps {missing} (have: {sorted(checkpoints)})")
+    evaluations: dict[int, float] = {}
+    if (run / "evaluations.npz").is_file():
+        data = np.load(run / "evaluations.npz")
+        evaluations = {int(t): float(r.mean()) for t, r in zip(data["timesteps"], data["results"])}
+    model = algorithm.load(checkpoints[chosen[0]], device="cpu")
+    model.load_replay_buffer(buffers[-1])
+    buffer = model.replay_buffer
+    rng = np.random.default_rng(seed)
+    results = {}
+    for step in chosen:
+        model = algorithm.load(checkpoints[step], device="cpu")
+        observations = buffer_observations(buffer, step, n, rng)
+        th.manual_seed(seed)
+        results[step] = model_diagnostics(model, observations)
+        if step in evaluations:
+            results[step]["eval/mean_reward"] = evaluations[step]
+    return results
+
+
+def markdown_table(results: dict[int, dict[str, float]]) -> str:
+    """One row per env step: the evaluation return and every diagnostic."""
+    lines = ["| env step | eval return | " + " | ".join(title for _, title in COLUMNS) + " |"]
+    lines.append("|---" * (len(COLUMNS) + 2) + "|")
+    for step, values in results.items():
+        cells = [f"{values[key]:.3g}" if key in values else "" for key, _ in COLUMNS]
+        ret = values.get("eval/mean_reward")
+        lines.append(f"| {step} | {'' if ret is None else f'{ret:.0f}'} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)

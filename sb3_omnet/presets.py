@@ -4,7 +4,10 @@ The paper's hyperparameters per algorithm and environment, read from the package
 command line, the sweeps and the Python API all read them.
 
 - DroQ / Sin-DroQ dropout rates per environment: the OMNet paper's Appendix C.
-- REDQ's target entropy on the paper's four environments: the REDQ reference code's default (``'mbpo'``).
+- On the paper's four MuJoCo environments, for every algorithm, the baseline code's defaults (the paper keeps every
+  hyperparameter it does not name at them): the REDQ reference code's target entropies (``'mbpo'``) and its
+  Xavier-uniform initialisation. Sources, file and line: ``docs/presets.md``.
+- Elsewhere (Pendulum, the 2-D maze, ``default``) and in the Python constructors: SB3's defaults.
 """
 
 from functools import cache

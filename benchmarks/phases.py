@@ -31,7 +31,8 @@ import torch as th
 from benchmarks.train_step import ALL_ROWS, build, networks, run_name
 from sb3_omnet.common.ensemble_sac import EnsembleSAC
 
-#: phase -> a piece of source that occurs in exactly one statement of ``EnsembleSAC.train``
+#: phase -> a piece of source that occurs in the statement(s) of ``EnsembleSAC.train`` of that phase (the actor update
+#: has two, one per ``actor_update`` order)
 PHASES = {
     "replay sampling (once per env step)": "self._sample_batches(",
     "a' and its log-probability (batched, once per actor update)": "self.actor.action_log_prob_steps(",
@@ -58,11 +59,11 @@ def phase_lines() -> dict[int, str]:
     lines: dict[int, str] = {}
     for phase, marker in PHASES.items():
         hits = [n for n in simple if marker in "".join(source[n.lineno - 1 : n.end_lineno])]
-        if len(hits) != 1:
-            raise RuntimeError(f"phase {phase!r}: {marker!r} is in {len(hits)} statements of EnsembleSAC.train, not one")
-        node = hits[0]
-        assert node.end_lineno is not None
-        lines.update({first + offset - 1: phase for offset in range(node.lineno, node.end_lineno + 1)})
+        if not hits:
+            raise RuntimeError(f"phase {phase!r}: {marker!r} is in no statement of EnsembleSAC.train")
+        for node in hits:
+            assert node.end_lineno is not None
+            lines.update({first + offset - 1: phase for offset in range(node.lineno, node.end_lineno + 1)})
     return lines
 
 

@@ -97,9 +97,9 @@ def test_diagnose_reports_each_checkpoint_on_its_replay_buffer(trained, tmp_path
     from sb3_omnet.analysis.diagnose import buffer_observations, model_diagnostics
 
     run = trained / "logs" / "omnet" / "Pendulum-v1_1"
-    result = cli("diagnose", str(run), "--n", "64", "-o", str(tmp_path), cwd=trained)
-    assert "| 200 |" in result.stdout and "| 400 |" in result.stdout
-    data = json.loads((tmp_path / "diagnostics.json").read_text())
+    result = cli("diagnose", str(run), "--n", "64", "-o", str(tmp_path), "--labels", "omnet-0", cwd=trained)
+    assert "| 200 | omnet-0 |" in result.stdout and "| 400 | omnet-0 |" in result.stdout
+    data = json.loads((tmp_path / "diagnostics.json").read_text())["omnet-0"]
     assert list(data) == ["200", "400"]
     evaluations = np.load(run / "evaluations.npz")
     assert data["400"]["eval/mean_reward"] == pytest.approx(float(evaluations["results"][-1].mean()))
@@ -118,6 +118,11 @@ def test_diagnose_reports_each_checkpoint_on_its_replay_buffer(trained, tmp_path
     assert data["400"]["train/target_entropy"] == -1.0 and 0 < data["400"]["train/q_grad_ratio"] <= 1
     failed = cli("diagnose", str(run), "--steps", "300", cwd=trained, check=False)
     assert failed.returncode == 2 and "no checkpoint at env steps [300]" in failed.stderr
+    both = [str(run), str(run), "--labels", "a", "b", "--steps", "400", "--n", "8", "-o", str(tmp_path)]
+    two = cli("diagnose", *both, cwd=trained)
+    assert "| 400 | a |" in two.stdout and "| 400 | b |" in two.stdout
+    failed = cli("diagnose", str(run), str(run), "--algo", "omnet", "sac20", "omnet", cwd=trained, check=False)
+    assert failed.returncode == 2 and "--algo: give one value per run (2)" in failed.stderr
 
 
 def test_enjoy_loads_the_trained_agent(trained):

@@ -227,33 +227,46 @@ def trajectories(argv: list[str]) -> None:
 
 
 def diagnose(argv: list[str]) -> None:
-    """``sb3-omnet diagnose RUN``: policy entropy, action spread and the critic's action-gradients at each checkpoint."""
+    """``sb3-omnet diagnose RUN [RUN ...]``: policy entropy, action spread and the critic's action-gradients per checkpoint."""
     import sb3_omnet
     from sb3_omnet.analysis import diagnose as diagnostics
+    from sb3_omnet.common.ensemble_sac import EnsembleSAC
 
     parser = argparse.ArgumentParser(
-        prog="sb3-omnet diagnose", description="Policy diagnostics of a run's checkpoints, on its replay buffer."
+        prog="sb3-omnet diagnose", description="Policy diagnostics of runs' checkpoints, on their replay buffers."
     )
-    parser.add_argument("run", help="a run folder with checkpoints (rl_model_<N>_steps.zip) and a replay buffer")
-    parser.add_argument("--algo", help="the algorithm that trained it (default: the run's parent folder name)")
+    parser.add_argument("runs", nargs="+", help="run folders with checkpoints (rl_model_<N>_steps.zip) and a replay buffer")
+    parser.add_argument(
+        "--algo", nargs="+", help="the algorithm that trained each run, or one for all (default: each run's parent folder)"
+    )
+    parser.add_argument("--labels", nargs="+", help="a name per run in the table (default: the folders as given)")
     parser.add_argument("--steps", nargs="+", type=int, help="env steps to report (default: every checkpoint)")
     parser.add_argument("--n", type=int, default=2560, help="observations per checkpoint (default: 2560)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the observation draw and of the policy's samples")
-    parser.add_argument("-o", "--out", default=None, help="output folder (default: <run>/figures)")
+    parser.add_argument("-o", "--out", default=None, help="output folder (default: <run>/figures for one run)")
     args = parser.parse_args(argv)
-    run = Path(args.run)
-    from sb3_omnet.common.ensemble_sac import EnsembleSAC
-
-    algo = args.algo or run.parent.name
-    algorithm = sb3_omnet.ALGORITHMS.get(algo)
-    if algorithm is None or not issubclass(algorithm, EnsembleSAC):
-        raise CommandError(f"{run}: algorithm {algo!r} is not one of this package's ensemble algorithms (pass --algo)")
+    runs = [Path(run) for run in args.runs]
+    algos = args.algo or [run.parent.name for run in runs]
+    labels = args.labels or args.runs
+    if len(algos) == 1:
+        algos = algos * len(runs)
+    for name, values in (("--algo", algos), ("--labels", labels)):
+        if len(values) != len(runs):
+            raise CommandError(f"{name}: give one value per run ({len(runs)}), or none")
+    if args.out is None and len(runs) > 1:
+        raise CommandError("-o is needed with several runs")
     if args.n < 2:
         raise CommandError(f"--n={args.n} is not allowed: use an int >= 2")
-    try:
-        results = diagnostics.diagnose_run(run, algorithm, args.steps, args.n, args.seed)
-    except ValueError as error:
-        raise CommandError(str(error)) from None
+    results = {}
+    for run, algo, label in zip(runs, algos, labels):
+        algorithm = sb3_omnet.ALGORITHMS.get(algo)
+        if algorithm is None or not issubclass(algorithm, EnsembleSAC):
+            raise CommandError(f"{run}: algorithm {algo!r} is not one of this package's ensemble algorithms (pass --algo)")
+        try:
+            results[label] = diagnostics.diagnose_run(run, algorithm, args.steps, args.n, args.seed)
+        except ValueError as error:
+            raise CommandError(str(error)) from None
     table = diagnostics.markdown_table(results)
-    _write(Path(args.out or run / "figures"), "diagnostics", table, {str(k): v for k, v in results.items()})
+    data = {label: {str(step): values for step, values in by_step.items()} for label, by_step in results.items()}
+    _write(Path(args.out or runs[0] / "figures"), "diagnostics", table, data)
     print(table)

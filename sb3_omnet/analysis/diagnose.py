@@ -107,12 +107,20 @@ def diagnose_run(
     return results
 
 
-def markdown_table(results: dict[int, dict[str, float]]) -> str:
-    """One row per env step: the evaluation return and every diagnostic."""
-    lines = ["| env step | eval return | " + " | ".join(title for _, title in COLUMNS) + " |"]
-    lines.append("|---" * (len(COLUMNS) + 2) + "|")
-    for step, values in results.items():
-        cells = [f"{values[key]:.3g}" if key in values else "" for key, _ in COLUMNS]
-        ret = values.get("eval/mean_reward")
-        lines.append(f"| {step} | {'' if ret is None else f'{ret:.0f}'} | " + " | ".join(cells) + " |")
+def markdown_table(results: dict[str, dict[int, dict[str, float]]]) -> str:
+    """
+    :param results: run label -> :func:`diagnose_run`'s result
+    :return: one row per env step and run (steps first, then the runs in order): evaluation return, every diagnostic
+    """
+    lines = ["| env step | run | eval return | " + " | ".join(title for _, title in COLUMNS) + " |"]
+    lines.append("|---" * (len(COLUMNS) + 3) + "|")
+    steps = sorted({step for by_step in results.values() for step in by_step})
+    for step in steps:
+        for label, by_step in results.items():
+            if step not in by_step:
+                continue
+            values = by_step[step]
+            cells = [f"{values[key]:.3g}" if key in values else "" for key, _ in COLUMNS]
+            ret = values.get("eval/mean_reward")
+            lines.append(f"| {step} | {label} | {'' if ret is None else f'{ret:.0f}'} | " + " | ".join(cells) + " |")
     return "\n".join(lines)

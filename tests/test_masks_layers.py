@@ -13,13 +13,13 @@ from tests.conftest import reference_forward
 def test_mask_density_within_binomial_bounds(sparsity):
     th.manual_seed(0)
     masks = SubnetMasks((256, 256), n_subnets=5, sparsity=sparsity).masks
-    assert masks.dtype == th.bool and masks.shape == (5, 256, 256)
+    assert masks.dtype == th.float32 and masks.shape == (5, 256, 256) and set(masks.unique().tolist()) <= {0.0, 1.0}
     n, p = 256 * 256, 1.0 - sparsity
     std = math.sqrt(n * p * (1 - p))
     for k in range(5):
         assert abs(masks[k].sum().item() - n * p) <= 5 * std + 1e-9
     # independent masks: two subnets share a weight with probability (1 - S)^2
-    shared = (masks[0] & masks[1]).sum().item()
+    shared = (masks[0] * masks[1]).sum().item()
     q = p * p
     assert abs(shared - n * q) <= 5 * math.sqrt(n * q * (1 - q)) + 1e-9
 
@@ -87,7 +87,7 @@ def test_gradient_of_one_subnet_stays_inside_its_mask():
     net = EnsembleMLP(5, 1, [16], subnets=(4, 0.5))
     net(th.randn(7, 5), th.tensor([2])).sum().backward()
     for linear in net.linears:
-        outside = ~linear.subnet_masks.masks[2]
+        outside = linear.subnet_masks.masks[2] == 0
         assert linear.weight.grad[outside].abs().max() == 0
         assert linear.weight.grad[~outside].abs().sum() > 0
 
@@ -155,7 +155,7 @@ def test_subnet_step_is_the_optimizer_step_inside_the_subnet_and_nothing_outside
     twin, twin_other, twin_optimizer = _masked_setup(optimizer_class, device, **kwargs)
     x = th.randn(8, 6, device=device)
     for subnet in [0, 1, 1, 2, 0, 1]:
-        keep = layer.subnet_masks.masks[subnet]
+        keep = layer.subnet_masks.masks[subnet].bool()
         before = layer.weight.detach().clone()
         moments_before = {k: v.clone() for k, v in optimizer.state[layer.weight].items() if _is_moment(v, before)}
         _loss_step(layer, other, optimizer, subnet, x)

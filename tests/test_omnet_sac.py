@@ -80,7 +80,7 @@ def test_critic_step_changes_only_the_trained_subnet(masked_updates):
     model.train(1, 32)
     moved_outside = False
     for layer, old, old_bias in zip(critic.linears, before, biases):
-        inside = layer.subnet_masks.masks[3]
+        inside = layer.subnet_masks.masks[3].bool()
         changed = layer.weight.detach() != old
         assert changed[inside].any()
         assert not th.equal(layer.bias.detach(), old_bias)  # biases are shared by all subnets
@@ -96,7 +96,7 @@ def test_masked_updates_keep_optimizer_moments_outside_the_subnet():
     model.train(3, 32)
     for layer in model.critic.q_net.linears:
         state = model.critic.optimizer.state[layer.weight]
-        outside = ~layer.subnet_masks.masks[1]
+        outside = layer.subnet_masks.masks[1] == 0
         assert state["exp_avg"][outside].abs().max() == 0 and state["exp_avg_sq"][outside].abs().max() == 0
 
 
@@ -151,7 +151,7 @@ def test_actor_loss_averages_all_subnets_without_critic_gradient():
     assert all(p.grad is None for p in model.critic.parameters())
     grads = [layer.weight.grad for layer in model.actor.mlp.linears]
     for layer, grad in zip(model.actor.mlp.linears, grads):
-        assert grad[~layer.subnet_masks.masks[3]].abs().max() == 0 and grad.abs().sum() > 0
+        assert grad[layer.subnet_masks.masks[3] == 0].abs().max() == 0 and grad.abs().sum() > 0
 
 
 @pytest.mark.parametrize("gradient_steps,policy_delay", [(20, 20), (5, 2), (1, 3)])
@@ -280,8 +280,6 @@ def test_save_load_round_trip(tmp_path):
     loaded = OMNetSAC.load(tmp_path / "omnet", env=gym.make("Pendulum-v1"))
     for key, value in model.policy.state_dict().items():
         assert th.equal(loaded.policy.state_dict()[key], value), key
-    for _, masks in loaded.critic.q_net.masked_weights() + loaded.actor.mlp.masked_weights():
-        assert th.equal(masks.float_masks, masks.masks.float())  # the compute copy follows the loaded masks
     obs = np.random.default_rng(1).uniform(-1, 1, (8, 3)).astype(np.float32)
     np.testing.assert_array_equal(model.predict(obs, deterministic=True)[0], loaded.predict(obs, deterministic=True)[0])
     assert th.equal(loaded.critic_update_counts, model.critic_update_counts)
@@ -344,8 +342,18 @@ def test_bad_spaces_raise_value_error():
         observation_space = gym.spaces.Dict({"a": gym.spaces.Box(-1, 1, (2,))})
         action_space = gym.spaces.Box(-1, 1, (1,))
 
-    with pytest.raises(ValueError, match="observation_space=Dict"):
+    with pytest.raises(ValueError, match=r"observation_space=Dict.*use the 'MultiInputPolicy'"):
         OMNetSAC("OMNetSACPolicy", DictObs())
+
+    class NestedObs(DictObs):
+        observation_space = gym.spaces.Dict({"a": gym.spaces.Dict({"b": gym.spaces.Box(-1, 1, (2,))})})
+
+    class TupleObs(DictObs):
+        observation_space = gym.spaces.Tuple((gym.spaces.Box(-1, 1, (2,)),))
+
+    for env in (NestedObs(), TupleObs()):
+        with pytest.raises(ValueError, match=r"observation_space=.* is not supported: use Box, Discrete"):
+            OMNetSAC("MultiInputPolicy", env)
 
 
 @pytest.mark.parametrize(

@@ -9,6 +9,7 @@ computes the same numbers afterwards from a run's checkpoints.
 
 import torch as th
 from stable_baselines3.common.distributions import SquashedDiagGaussianDistribution
+from stable_baselines3.common.type_aliases import PyTorchObs
 from torch.nn import functional as F
 
 from sb3_omnet.common.policies import EnsembleCritic
@@ -36,7 +37,7 @@ def policy_stats(log_prob: th.Tensor, action_dist: SquashedDiagGaussianDistribut
 
 
 def action_gradient_stats(
-    critic: EnsembleCritic, obs: th.Tensor, actions: th.Tensor, reduction: str = "mean"
+    critic: EnsembleCritic, obs: PyTorchObs, actions: th.Tensor, reduction: str = "mean"
 ) -> dict[str, th.Tensor]:
     """
     The action-gradients of the critic members at ``(s, a)``: one batched forward and backward pass in which
@@ -44,7 +45,7 @@ def action_gradient_stats(
     copy k is member k's own ``dQ_k/da``. The critic's parameters get no gradient.
 
     :param critic: the critic ensemble (or the one critic network's subnets)
-    :param obs: observations, batch first
+    :param obs: observations, batch first (a tensor or a dict of tensors)
     :param actions: actions ``(B, action_dim)`` (gradients are not taken through them)
     :param reduction: how the actor combines the members, ``"mean"`` or ``"min"`` (the actor loss's reduction)
     :return: ``q_grad_norm``: mean over the batch of ``|d reduce_k Q_k / da|``, the gradient the actor follows;

@@ -31,13 +31,21 @@ from stable_baselines3.common.buffers import ReplayBuffer
 from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.policies import BasePolicy
-from stable_baselines3.common.type_aliases import GymEnv, Schedule
+from stable_baselines3.common.type_aliases import GymEnv, PyTorchObs, Schedule
 from stable_baselines3.common.vec_env import VecCheckNan
 
 from sb3_omnet.common.checkpoints import CheckpointError, atomic_write, check_model_file
 from sb3_omnet.common.diagnostics import action_gradient_stats, policy_stats
+from sb3_omnet.common.observations import map_observations
 from sb3_omnet.common.optim import polyak_update_, subnet_step
-from sb3_omnet.common.policies import EnsembleActor, EnsembleCritic, EnsembleSACPolicy
+from sb3_omnet.common.policies import (
+    EnsembleActor,
+    EnsembleCnnPolicy,
+    EnsembleCritic,
+    EnsembleMultiInputPolicy,
+    EnsembleSACPolicy,
+    check_observation_space,
+)
 from sb3_omnet.common.rng import restart_episodes, restore_rng_states
 
 ActorQReduction = Literal["mean", "min"]
@@ -45,15 +53,18 @@ ActorUpdate = Literal["with_critic", "after_critic"]
 
 
 class Batches(NamedTuple):
-    """The minibatches of one env step, sampled in one go: every tensor is ``(gradient_steps, batch, ...)``."""
+    """
+    The minibatches of one env step, sampled in one go: every tensor is ``(gradient_steps, batch, ...)``
+    (observations: a tensor, or a dict of such tensors for ``Dict`` spaces).
+    """
 
-    observations: th.Tensor
+    observations: PyTorchObs
     actions: th.Tensor
-    next_observations: th.Tensor
+    next_observations: PyTorchObs
     rewards: th.Tensor
     dones: th.Tensor
     discounts: th.Tensor | float
-    actor_observations: th.Tensor | None = None  # (actor updates, batch, ...): fresh minibatches for the actor
+    actor_observations: PyTorchObs | None = None  # (actor updates, batch, ...): fresh minibatches for the actor
 
 
 class Draws(NamedTuple):
@@ -85,6 +96,11 @@ def _segment_end(actor_update_due: list[bool], start: int) -> int:
 
 def _per_step(rows: th.Tensor | None, gradient_steps: int) -> list[list[int]] | list[None]:
     return [None] * gradient_steps if rows is None else rows.tolist()
+
+
+def _at(obs: PyTorchObs, index: int | slice) -> PyTorchObs:
+    """``obs[index]`` along the first (gradient step) dimension, for a tensor or each tensor of a dict."""
+    return {key: value[index] for key, value in obs.items()} if isinstance(obs, dict) else obs[index]
 
 
 def _is_int(value: Any) -> bool:
@@ -136,6 +152,10 @@ class EnsembleSAC(SAC):
     :param ent_coef: entropy coefficient, ``"auto"`` (learned, from 1.0), ``"auto_<init>"`` or a float
     :param target_update_interval: update the target critic every this many critic updates
     :param target_entropy: target entropy of the learned coefficient (``"auto"``: ``-action_dim``)
+    :param use_sde: SB3 SAC's gSDE exploration: not supported (False only; these algorithms use SAC's squashed
+        Gaussian), accepted so that SB3 code passing it keeps working
+    :param sde_sample_freq: SB3 SAC's gSDE noise resampling frequency, unused without gSDE (as in SB3)
+    :param use_sde_at_warmup: SB3 SAC's gSDE during warm-up, unused without gSDE (as in SB3)
     :param stats_window_size: episodes averaged in the rollout logs
     :param tensorboard_log: TensorBoard log folder (``None``: no TensorBoard)
     :param policy_kwargs: keyword arguments of the policy
@@ -145,7 +165,11 @@ class EnsembleSAC(SAC):
     :param _init_setup_model: build the networks now (SB3 internal)
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": EnsembleSACPolicy}
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
+        "MlpPolicy": EnsembleSACPolicy,
+        "CnnPolicy": EnsembleCnnPolicy,
+        "MultiInputPolicy": EnsembleMultiInputPolicy,
+    }
     #: the number of critic members an algorithm is defined with (1 for the single-critic variants)
     required_n_critics: ClassVar[int | None] = None
     policy: EnsembleSACPolicy
@@ -182,6 +206,9 @@ class EnsembleSAC(SAC):
         ent_coef: str | float = "auto",
         target_update_interval: int = 1,
         target_entropy: str | float = "auto",
+        use_sde: bool = False,
+        sde_sample_freq: int = -1,
+        use_sde_at_warmup: bool = False,
         stats_window_size: int = 100,
         tensorboard_log: str | None = None,
         policy_kwargs: dict[str, Any] | None = None,
@@ -218,6 +245,9 @@ class EnsembleSAC(SAC):
             verbose=verbose,
             device=device,
             seed=seed,
+            sde_support=False,
+            sde_sample_freq=sde_sample_freq,
+            use_sde_at_warmup=use_sde_at_warmup,
             support_multi_env=True,
         )
         self.target_entropy = target_entropy
@@ -242,6 +272,11 @@ class EnsembleSAC(SAC):
 
     def _setup_model(self) -> None:
         check_spaces(type(self).__name__, self.observation_space, self.action_space)
+        if not (isinstance(self.policy_class, type) and issubclass(self.policy_class, EnsembleSACPolicy)):
+            raise ValueError(
+                f"policy={self.policy_class!r} is not supported by {type(self).__name__}: use one of "
+                f"{sorted(self.policy_aliases)} or a subclass of EnsembleSACPolicy (SB3's SACPolicy has no critic ensemble)"
+            )
         super()._setup_model()
         n_members = self.critic.n_members
         if self.required_n_critics is not None and n_members != self.required_n_critics:
@@ -307,24 +342,22 @@ class EnsembleSAC(SAC):
         def split(t: th.Tensor) -> th.Tensor:
             return t[:critic_rows].view(gradient_steps, batch_size, *t.shape[1:])
 
+        def split_obs(t: th.Tensor) -> th.Tensor:  # as float32, what every forward pass would do (MuJoCo's float64)
+            return split(t.float() if t.dtype == th.float64 else t)
+
+        def actor_rows(t: th.Tensor) -> th.Tensor:
+            rest = t[critic_rows:]
+            return (rest.float() if rest.dtype == th.float64 else rest).view(actor_batches, batch_size, *t.shape[1:])
+
         discounts = self.gamma if data.discounts is None else split(data.discounts)
-        assert isinstance(data.observations, th.Tensor) and isinstance(data.next_observations, th.Tensor)
-
-        def as_float32(obs: th.Tensor) -> th.Tensor:  # what every forward pass would do (float64 Box spaces, MuJoCo's)
-            return obs.float() if obs.dtype == th.float64 else obs
-
-        actor_observations = None
-        if actor_batches:
-            rest = as_float32(data.observations[critic_rows:])
-            actor_observations = rest.view(actor_batches, batch_size, *rest.shape[1:])
         return Batches(
-            split(as_float32(data.observations)),
+            map_observations(split_obs, data.observations),
             split(data.actions),
-            split(as_float32(data.next_observations)),
+            map_observations(split_obs, data.next_observations),
             split(data.rewards),
             split(data.dones),
             discounts,
-            actor_observations,
+            map_observations(actor_rows, data.observations) if actor_batches else None,
         )
 
     def _draw_members(self, gradient_steps: int) -> Draws:
@@ -345,15 +378,10 @@ class EnsembleSAC(SAC):
         )
 
     def _resample_infinite_masks(self) -> None:
-        """With ``n_subnets=None``: fresh masks for this gradient step (the target critic shares them)."""
+        """With ``n_subnets=None``: fresh masks for this gradient step (the target critic uses the critic's)."""
         for net in (self.critic.q_net, self.actor.mlp):
             if net.masked and net.masked_weights()[0][1].infinite:
                 net.resample_masks_()
-        for (_, target_masks), (_, masks) in zip(
-            self.critic_target.q_net.masked_weights(), self.critic.q_net.masked_weights()
-        ):
-            if masks.infinite:
-                target_masks.masks.copy_(masks.masks)
 
     def _optimizer_step(self, optimizer: th.optim.Optimizer, net: Any, members: list[int] | None) -> None:
         if self.masked_updates and members is not None and net.masked:
@@ -388,7 +416,7 @@ class EnsembleSAC(SAC):
         for step in range(gradient_steps):
             if infinite:
                 self._resample_infinite_masks()
-            obs, actions = batches.observations[step], batches.actions[step]
+            obs, actions = _at(batches.observations, step), batches.actions[step]
 
             # TD target: a' from one actor subnet, min over a random subset of target members
             with th.no_grad():
@@ -399,11 +427,12 @@ class EnsembleSAC(SAC):
                     subnets = None if draws.next_action is None else draws.next_action[step:end, 0].tolist()
                     segment_start, ent_coef = step, self._ent_coef()
                     next_actions, next_log_probs = self.actor.action_log_prob_steps(
-                        batches.next_observations[step:end], subnets
+                        _at(batches.next_observations, slice(step, end)), subnets
                     )
                     next_entropy = ent_coef * next_log_probs.unsqueeze(-1)
                 at = step - segment_start
-                next_q = self.critic_target.all_q_values(batches.next_observations[step], next_actions[at], target_rows[step])
+                next_obs = _at(batches.next_observations, step)
+                next_q = self.critic_target.all_q_values(next_obs, next_actions[at], target_rows[step])
                 target_q = th.addcmul(batches.rewards[step], bootstrap[step], next_q.min(dim=0).values - next_entropy[at])
 
             # critic loss: sum over the trained members of their MSE (REDQ's loss; one member for OMNet)
@@ -434,7 +463,7 @@ class EnsembleSAC(SAC):
             # DroQ: actor + entropy update after the critic's step, on a minibatch of its own
             if actor_step and after_critic:
                 assert batches.actor_observations is not None
-                actor_obs = batches.actor_observations[sum(actor_update_due[:step])]
+                actor_obs = _at(batches.actor_observations, sum(actor_update_due[:step]))
                 actor_stats.append(self._actor_update(actor_obs, subnet, ent_coef, step))
                 actor_steps.append(step)
                 self._optimizer_step(self.actor.optimizer, self.actor.mlp, subnet)
@@ -498,7 +527,7 @@ class EnsembleSAC(SAC):
         return self.ent_coef_tensor
 
     def _actor_update(
-        self, obs: th.Tensor, subnet: list[int] | None, ent_coef: th.Tensor, step: int = 0
+        self, obs: PyTorchObs, subnet: list[int] | None, ent_coef: th.Tensor, step: int = 0
     ) -> dict[str, th.Tensor]:
         """
         Actor loss ``mean(alpha log pi(a|s) - reduce_k Q_k(s, a))`` over ALL critic members in one pass,
@@ -589,10 +618,12 @@ class EnsembleSAC(SAC):
 
 def check_spaces(algorithm: str, observation_space: spaces.Space, action_space: spaces.Space) -> None:
     """Raise ``ValueError`` naming the space an ensemble SAC algorithm cannot use, and what it needs."""
-    for name, space in (("action_space", action_space), ("observation_space", observation_space)):
-        if not isinstance(space, spaces.Box):
-            raise ValueError(f"{name}={space} is not supported by {algorithm}: it needs a gymnasium Box space")
-    assert isinstance(action_space, spaces.Box)
+    if not isinstance(action_space, spaces.Box):
+        raise ValueError(f"action_space={action_space} is not supported by {algorithm}: it needs a gymnasium Box space")
+    try:
+        check_observation_space(observation_space)
+    except ValueError as error:
+        raise ValueError(f"{error} (by {algorithm})") from None
     if not (np.all(np.isfinite(action_space.low)) and np.all(np.isfinite(action_space.high))):
         raise ValueError(f"action_space={action_space} is not supported by {algorithm}: SAC needs finite action bounds")
 
@@ -633,8 +664,20 @@ def check_algorithm_args(args: dict[str, Any]) -> None:
     _check(_valid_ent_coef(ent), "ent_coef", ent, "use 'auto', 'auto_<initial value > 0>' or a number >= 0")
     policy_kwargs = args["policy_kwargs"]
     _check(policy_kwargs is None or isinstance(policy_kwargs, dict), "policy_kwargs", policy_kwargs, "use a dict or None")
-    if policy_kwargs and policy_kwargs.get("use_sde", False):
-        raise ValueError("use_sde=True is not supported: these algorithms use SAC's squashed Gaussian exploration only")
+    for where, value in (("use_sde", args["use_sde"]), ("policy_kwargs use_sde", (policy_kwargs or {}).get("use_sde", False))):
+        _check(
+            value is False,
+            where,
+            value,
+            "gSDE is not supported: these algorithms explore with SAC's squashed Gaussian only (use_sde=False)",
+        )
+    _check(_is_int(args["sde_sample_freq"]), "sde_sample_freq", args["sde_sample_freq"], "use an int (unused without gSDE)")
+    _check(
+        isinstance(args["use_sde_at_warmup"], bool),
+        "use_sde_at_warmup",
+        args["use_sde_at_warmup"],
+        "use True or False (unused without gSDE)",
+    )
     target = args["target_entropy"]
     _check(target == "auto" or _is_number(target), "target_entropy", target, "use 'auto' or a number")
 

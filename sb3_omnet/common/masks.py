@@ -58,9 +58,11 @@ class SubnetMasks(nn.Module):
     N independent Bernoulli(1 - sparsity) masks over one weight tensor.
 
     The masks are drawn once, from the global torch RNG (which SB3 seeds with the model's seed), and stored
-    as a boolean buffer: saved and loaded with the model's ``state_dict``, never seen by an optimizer.
-    A float copy (not saved, refreshed on every load) is what the forward pass multiplies with: on CPU,
-    float arithmetic is many times faster than selecting with a boolean tensor.
+    as a float buffer of 0s and 1s: saved and loaded with the model's ``state_dict``, never seen by an optimizer
+    or a Polyak average (buffers are neither), and usable by generic tensor tools (``th.rand_like`` and SB3's
+    ``set_parameters``). Loading rounds whatever was loaded to 0/1 (an entry >= 0.5 is inside the subnet), so
+    the masks stay binary whatever values a user puts in. Float, because on CPU the forward pass's multiply by a
+    0/1 float tensor is many times faster than selecting with a boolean one.
     With ``n_subnets=None`` (infinitely many subnets) the buffer holds ``pool_size`` masks that
     :meth:`resample_` redraws before every use.
 
@@ -71,7 +73,6 @@ class SubnetMasks(nn.Module):
     """
 
     masks: th.Tensor
-    float_masks: th.Tensor
 
     def __init__(self, shape: tuple[int, ...], n_subnets: int | None, sparsity: float, pool_size: int = 5) -> None:
         super().__init__()
@@ -80,12 +81,11 @@ class SubnetMasks(nn.Module):
         self.sparsity = float(sparsity)
         n_masks = pool_size if n_subnets is None else n_subnets
         self.register_buffer("masks", self._draw((n_masks, *shape), self.sparsity, device=None))
-        self.register_buffer("float_masks", self.masks.float(), persistent=False)
-        self.register_load_state_dict_post_hook(lambda module, _: module.refresh_float_masks_())
+        self.register_load_state_dict_post_hook(lambda module, _: module.binarize_())
 
     @staticmethod
     def _draw(shape: tuple[int, ...], sparsity: float, device: th.device | None) -> th.Tensor:
-        return th.rand(shape, device=device) >= sparsity
+        return (th.rand(shape, device=device) >= sparsity).float()
 
     @property
     def infinite(self) -> bool:
@@ -102,18 +102,17 @@ class SubnetMasks(nn.Module):
         :param members: subnet indices (``K`` of them); ``None`` for all of them
         :return: the masks of those subnets as 0/1 floats, shape ``(K, *shape)`` (a view where possible)
         """
-        return member_rows(self.float_masks, members)
+        return member_rows(self.masks, members)
 
     @th.no_grad()
-    def refresh_float_masks_(self) -> None:
-        """Recompute the float copy from the boolean masks (after loading or redrawing them)."""
-        self.float_masks.copy_(self.masks)
+    def binarize_(self) -> None:
+        """Round the masks to 0/1 in place (after loading; boolean masks of older checkpoints load as 0/1 already)."""
+        self.masks.copy_(self.masks >= 0.5)
 
     @th.no_grad()
     def resample_(self) -> None:
         """Redraw every mask in place (used in the infinite-subnet case only)."""
         self.masks.copy_(self._draw(tuple(self.masks.shape), self.sparsity, self.masks.device))
-        self.refresh_float_masks_()
 
     def extra_repr(self) -> str:
         return f"n_subnets={self.n_subnets}, sparsity={self.sparsity}, shape={tuple(self.masks.shape[1:])}"

@@ -10,13 +10,14 @@ from gymnasium import spaces
 from stable_baselines3.common.distributions import SquashedDiagGaussianDistribution
 from stable_baselines3.common.policies import BaseModel, BasePolicy
 from stable_baselines3.common.preprocessing import get_action_dim
-from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, FlattenExtractor
+from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, CombinedExtractor, FlattenExtractor, NatureCNN
 from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from stable_baselines3.sac.policies import LOG_STD_MAX, LOG_STD_MIN, SACPolicy
 from torch import nn
 
-from sb3_omnet.common.layers import INITS, EnsembleMLP, Init, MemberLayerNorm, MemberLinear
+from sb3_omnet.common.layers import INITS, EnsembleMLP, Init, MaskedLinear, MemberLayerNorm, MemberLinear
 from sb3_omnet.common.masks import Members
+from sb3_omnet.common.observations import batch_size, map_observations
 
 EvalSubnets = Literal["mean", "per_episode", "current"]
 EVAL_SUBNETS = ("mean", "per_episode", "current")
@@ -40,7 +41,8 @@ class EnsembleCritic(BaseModel):
     :param layer_norm: layer normalisation in every hidden layer
     :param dropout: dropout probability in every hidden layer (DroQ)
     :param init: weight initialisation (:data:`~sb3_omnet.common.layers.Init`)
-    :param share_features_extractor: accepted for SB3 compatibility, must be False
+    :param share_features_extractor: the features extractor is the actor's (SB3's SAC option): the critic's
+        losses do not train it
     """
 
     features_extractor: BaseFeaturesExtractor
@@ -65,6 +67,8 @@ class EnsembleCritic(BaseModel):
             observation_space, action_space, features_extractor=features_extractor, normalize_images=normalize_images
         )
         self.share_features_extractor = share_features_extractor
+        self.net_arch, self.features_dim, self.activation_fn = net_arch, features_dim, activation_fn
+        self.n_critics, self.subnets, self.layer_norm, self.dropout, self.init = n_critics, subnets, layer_norm, dropout, init
         self.q_net = EnsembleMLP(
             features_dim + get_action_dim(action_space),
             1,
@@ -92,8 +96,27 @@ class EnsembleCritic(BaseModel):
         :param detach: evaluate with parameters cut from the graph (gradient flows to ``actions`` only)
         :return: Q-values of shape ``(K, B, 1)``
         """
-        features = self.extract_features(obs, self.features_extractor)
+        # the features extractor's parameters get no gradient from the actor's loss (detach), nor from the
+        # critic's when they are the actor's (as SB3's ContinuousCritic)
+        with th.set_grad_enabled(th.is_grad_enabled() and not (detach or self.share_features_extractor)):
+            features = self.extract_features(obs, self.features_extractor)
         return self.q_net(th.cat([features, actions], dim=1), members, detach)
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        data = super()._get_constructor_parameters()
+        data.update(
+            net_arch=self.net_arch,
+            features_extractor=self.features_extractor,
+            features_dim=self.features_dim,
+            activation_fn=self.activation_fn,
+            n_critics=self.n_critics,
+            subnets=self.subnets,
+            layer_norm=self.layer_norm,
+            dropout=self.dropout,
+            init=self.init,
+            share_features_extractor=self.share_features_extractor,
+        )
+        return data
 
     def forward(self, obs: PyTorchObs, actions: th.Tensor) -> tuple[th.Tensor, ...]:
         """SB3's critic interface: one ``(B, 1)`` tensor per member."""
@@ -148,6 +171,8 @@ class EnsembleActor(BasePolicy):
             squash_output=True,
         )
         self.action_dim = get_action_dim(action_space)
+        self.net_arch, self.features_dim, self.activation_fn = net_arch, features_dim, activation_fn
+        self.subnets, self.layer_norm, self.init = subnets, layer_norm, init
         # one output layer for mean and log-std: the same as SB3's two heads, masked element-wise alike
         self.mlp = EnsembleMLP(
             features_dim,
@@ -187,19 +212,37 @@ class EnsembleActor(BasePolicy):
         finally:
             self._in_rollout = False
 
-    def begin_episodes(self, n_envs: int, episode_start: np.ndarray | None) -> None:
-        """Draw a fresh evaluation subnet for each env whose episode starts (``"per_episode"`` predicts)."""
+    def begin_episodes(self, episode_start: np.ndarray | None) -> None:
+        """
+        Draw a fresh evaluation subnet for each env whose episode starts (``"per_episode"`` predicts).
+
+        :param episode_start: one flag per env; ``None`` (no episode information): the next predict draws afresh
+        """
         if not self.has_subnets:
             return
-        if self._eval_subnet is None or len(self._eval_subnet) != n_envs or episode_start is None:
-            self._eval_subnet = self.draw_subnets(n_envs)
+        if episode_start is None:
+            self._eval_subnet = None
+            return
+        if self._eval_subnet is None or len(self._eval_subnet) != len(episode_start):
+            self._eval_subnet = self.draw_subnets(len(episode_start))
             return
         starts = np.flatnonzero(episode_start)
         if len(starts) > 0:
             self._eval_subnet[th.as_tensor(starts, device=self.device)] = self.draw_subnets(len(starts))
 
     def _get_constructor_parameters(self) -> dict[str, Any]:
-        raise NotImplementedError("EnsembleActor is built by EnsembleSACPolicy, not pickled on its own")
+        data = super()._get_constructor_parameters()
+        data.update(
+            net_arch=self.net_arch,
+            features_extractor=self.features_extractor,
+            features_dim=self.features_dim,
+            activation_fn=self.activation_fn,
+            subnets=self.subnets,
+            layer_norm=self.layer_norm,
+            eval_subnets=self.eval_subnets,
+            init=self.init,
+        )
+        return data
 
     def dist_params(self, obs: PyTorchObs, members: Members) -> tuple[th.Tensor, th.Tensor]:
         """
@@ -227,17 +270,19 @@ class EnsembleActor(BasePolicy):
         mean, log_std = self.dist_params(obs, subnet)
         return self.action_dist.log_prob_from_params(mean[0], log_std[0])
 
-    def action_log_prob_steps(self, obs: th.Tensor, subnets: list[int] | None) -> tuple[th.Tensor, th.Tensor]:
+    def action_log_prob_steps(self, obs: PyTorchObs, subnets: list[int] | None) -> tuple[th.Tensor, th.Tensor]:
         """
         :meth:`action_log_prob` for the minibatches of several gradient steps in one batched pass: the TD targets of
         the steps between two actor updates all sample from the same actor.
 
-        :param obs: observations, shape ``(S, B, *obs_shape)``
+        :param obs: observations, shape ``(S, B, *obs_shape)`` (each entry's, for Dict observations)
         :param subnets: one subnet index per step (``S`` ints); ``None`` for a dense actor
         :return: actions ``(S, B, action_dim)`` and their log-probabilities ``(S, B)``
         """
-        steps, batch = obs.shape[:2]
-        features = self.extract_features(obs.reshape(steps * batch, *obs.shape[2:]), self.features_extractor)
+        first = next(iter(obs.values())) if isinstance(obs, dict) else obs
+        steps, batch = first.shape[:2]
+        flat = map_observations(lambda t: t.reshape(steps * batch, *t.shape[2:]), obs)
+        features = self.extract_features(flat, self.features_extractor)
         out = self.mlp(features) if subnets is None else self.mlp(features.view(steps, batch, -1), subnets)
         mean, log_std = out.reshape(steps * batch, -1).split(self.action_dim, dim=-1)
         # SB3's distribution sums log-probabilities over dim 1: give it (S * B, action_dim)
@@ -255,12 +300,11 @@ class EnsembleActor(BasePolicy):
                 raise RuntimeError("actor.subnet is not set: assign one subnet index per env, or use eval_subnets='mean'")
             return self.subnet.expand(batch) if len(self.subnet) == 1 else self.subnet
         if self._eval_subnet is None or len(self._eval_subnet) != batch:
-            self.begin_episodes(batch, None)
-        assert self._eval_subnet is not None
+            self._eval_subnet = self.draw_subnets(batch)
         return self._eval_subnet
 
     def forward(self, obs: PyTorchObs, deterministic: bool = False) -> th.Tensor:
-        batch = len(obs) if isinstance(obs, th.Tensor) else len(next(iter(obs.values())))
+        batch = batch_size(obs)
         if self.has_subnets and deterministic and not self._in_rollout and self.eval_subnets == "mean":
             mean, _ = self.dist_params(obs, None)
             return th.tanh(mean).mean(dim=0)
@@ -291,14 +335,22 @@ class EnsembleSACPolicy(SACPolicy):
     :param eval_subnets: what a subnet actor's ``predict`` uses outside training rollouts (see :class:`EnsembleActor`)
     :param init: weight initialisation of actor and critic: ``"torch"`` (torch.nn.Linear's, as SB3) or ``"xavier"``
         (Xavier-uniform weights, zero biases, as REDQ's and DroQ's reference code)
-    :param features_extractor_class: features extractor (flattening by default)
+    :param features_extractor_class: features extractor (``None``: the class's :attr:`default_features_extractor`:
+        flattening, SB3's ``NatureCNN`` for the ``CnnPolicy`` variants, ``CombinedExtractor`` for ``MultiInputPolicy``);
+        the masks and the ensemble members are in the MLP after it: the critic's members share one extractor, as SB3's
+        critics do
     :param features_extractor_kwargs: its keyword arguments
+    :param share_features_extractor: the critic uses the actor's features extractor, trained by the actor's loss only
+        (SB3's SAC option; default False: actor and critic have their own)
     :param normalize_images: whether to divide image observations by 255
     :param optimizer_class: optimizer of actor and critic
     :param optimizer_kwargs: its keyword arguments (default: the fused implementation of Adam)
-    :param kwargs: SB3 ``SACPolicy`` arguments this policy rejects unless left at their defaults
+    :param kwargs: SB3 ``SACPolicy``'s gSDE arguments (``use_sde``, ``log_std_init``, ``use_expln``, ``clip_mean``),
+        accepted at SB3's defaults only: these algorithms explore with SAC's squashed Gaussian
     """
 
+    #: the features extractor when none is given (what distinguishes the MlpPolicy, CnnPolicy and MultiInputPolicy)
+    default_features_extractor: ClassVar[type[BaseFeaturesExtractor]] = FlattenExtractor
     actor: EnsembleActor  # type: ignore[assignment]
     critic: EnsembleCritic  # type: ignore[assignment]
     critic_target: EnsembleCritic  # type: ignore[assignment]
@@ -318,14 +370,23 @@ class EnsembleSACPolicy(SACPolicy):
         dropout: float = 0.0,
         eval_subnets: EvalSubnets = "mean",
         init: Init = "torch",
-        features_extractor_class: type[BaseFeaturesExtractor] = FlattenExtractor,
+        features_extractor_class: type[BaseFeaturesExtractor] | None = None,
         features_extractor_kwargs: dict[str, Any] | None = None,
+        share_features_extractor: bool = False,
         normalize_images: bool = True,
         optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
         optimizer_kwargs: dict[str, Any] | None = None,
         **kwargs: Any,
     ) -> None:
         check_policy_args(observation_space, action_space, net_arch, n_critics, layer_norm, dropout, eval_subnets, kwargs)
+        if not isinstance(share_features_extractor, bool):
+            raise ValueError(f"share_features_extractor={share_features_extractor!r} is not allowed: use True or False")
+        features_extractor_class = features_extractor_class or self.default_features_extractor
+        if isinstance(observation_space, spaces.Dict) and issubclass(features_extractor_class, FlattenExtractor):
+            raise ValueError(
+                f"observation_space={observation_space} needs a features extractor for Dict observations: "
+                f"use the 'MultiInputPolicy' (not {type(self).__name__} with {features_extractor_class.__name__})"
+            )
         if init not in INITS:
             raise ValueError(f"init={init!r} is not allowed: use one of {INITS}")
         if actor_layer_norm is not None and not isinstance(actor_layer_norm, bool):
@@ -355,7 +416,15 @@ class EnsembleSACPolicy(SACPolicy):
             optimizer_class=optimizer_class,
             optimizer_kwargs=optimizer_kwargs,
             n_critics=n_critics,
+            share_features_extractor=share_features_extractor,
         )
+
+    def _build(self, lr_schedule: Schedule) -> None:
+        super()._build(lr_schedule)
+        # the target critic's subnet k is the critic's subnet k: it uses the critic's masks (one owner, one tensor)
+        for target_layer, layer in zip(self.critic_target.q_net.linears, self.critic.q_net.linears):
+            if isinstance(layer, MaskedLinear) and isinstance(target_layer, MaskedLinear):
+                target_layer.subnet_masks = layer.subnet_masks
 
     def make_actor(self, features_extractor: BaseFeaturesExtractor | None = None) -> EnsembleActor:  # type: ignore[override]
         kwargs = self._update_features_extractor(self.net_args, features_extractor)
@@ -409,10 +478,21 @@ class EnsembleSACPolicy(SACPolicy):
         # episode starts decide when a per-episode evaluation subnet is drawn; a deterministic "mean" predict
         # uses every subnet and draws nothing (so evaluating does not move the training's random stream)
         per_episode = self.actor.eval_subnets == "per_episode" or (self.actor.eval_subnets == "mean" and not deterministic)
-        if self.actor.has_subnets and per_episode and isinstance(observation, np.ndarray) and not self.actor._in_rollout:
-            batched = observation.ndim > len(self.observation_space.shape or ())
-            self.actor.begin_episodes(len(observation) if batched else 1, episode_start)
+        if self.actor.has_subnets and per_episode and not self.actor._in_rollout:
+            self.actor.begin_episodes(None if episode_start is None else np.atleast_1d(episode_start))
         return super().predict(observation, state, episode_start, deterministic)
+
+
+class EnsembleCnnPolicy(EnsembleSACPolicy):
+    """:class:`EnsembleSACPolicy` for image observations (SB3's ``NatureCNN`` features extractor)."""
+
+    default_features_extractor = NatureCNN
+
+
+class EnsembleMultiInputPolicy(EnsembleSACPolicy):
+    """:class:`EnsembleSACPolicy` for ``Dict`` observations (SB3's ``CombinedExtractor``)."""
+
+    default_features_extractor = CombinedExtractor
 
 
 class ConfiguredEnsemblePolicy(EnsembleSACPolicy):
@@ -437,11 +517,7 @@ def check_policy_args(
     """Raise ``ValueError`` naming the first argument an :class:`EnsembleSACPolicy` cannot use."""
     if not isinstance(action_space, spaces.Box):
         raise ValueError(f"action_space={action_space} is not supported: this policy needs a continuous Box action space")
-    if not isinstance(observation_space, spaces.Box):
-        raise ValueError(
-            f"observation_space={observation_space} is not supported: this policy needs a Box observation space "
-            "(flatten Dict observations with gymnasium.wrappers.FlattenObservation)"
-        )
+    check_observation_space(observation_space)
     if not np.all(np.isfinite(action_space.low)) or not np.all(np.isfinite(action_space.high)):
         raise ValueError(f"action_space={action_space} is not supported: a squashed Gaussian actor needs finite bounds")
     arches = list(net_arch.values()) if isinstance(net_arch, dict) else [net_arch]
@@ -461,9 +537,28 @@ def check_policy_args(
         raise ValueError(f"dropout={dropout!r} is not allowed: use a number with 0 <= dropout < 1")
     if eval_subnets not in EVAL_SUBNETS:
         raise ValueError(f"eval_subnets={eval_subnets!r} is not allowed: use one of {EVAL_SUBNETS}")
-    defaults = {"use_sde": False, "share_features_extractor": False}
     for key, value in unsupported.items():
-        if key not in defaults:
+        if key not in GSDE_DEFAULTS:
             raise ValueError(f"unknown policy argument {key}={value!r}")
-        if value != defaults[key]:
-            raise ValueError(f"{key}={value!r} is not supported by this policy (only {key}={defaults[key]!r})")
+        if value != GSDE_DEFAULTS[key]:
+            raise ValueError(
+                f"{key}={value!r} is not supported: it configures gSDE, and these algorithms explore with SAC's "
+                f"squashed Gaussian only (leave {key}={GSDE_DEFAULTS[key]!r})"
+            )
+
+
+#: SB3 SACPolicy's gSDE arguments and their defaults, the only values accepted
+GSDE_DEFAULTS: dict[str, Any] = {"use_sde": False, "log_std_init": -3, "use_expln": False, "clip_mean": 2.0}
+#: the observation spaces SB3's preprocessing handles
+OBSERVATION_SPACES = (spaces.Box, spaces.Discrete, spaces.MultiDiscrete, spaces.MultiBinary, spaces.Dict)
+
+
+def check_observation_space(observation_space: spaces.Space) -> None:
+    """Raise ``ValueError`` for an observation space these policies cannot take (SB3's SAC takes the same)."""
+    subspaces = observation_space.spaces.values() if isinstance(observation_space, spaces.Dict) else [observation_space]
+    for space in subspaces:
+        if not isinstance(space, OBSERVATION_SPACES) or isinstance(space, spaces.Dict):  # a Dict in a Dict
+            names = ", ".join(s.__name__ for s in OBSERVATION_SPACES)
+            raise ValueError(
+                f"observation_space={observation_space} is not supported: use {names} (a Dict of the others, not nested)"
+            )

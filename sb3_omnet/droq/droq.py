@@ -5,7 +5,14 @@ from typing import Any, ClassVar
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv
 
-from sb3_omnet.droq.policies import DroQPolicy, SinDroQPolicy
+from sb3_omnet.droq.policies import (
+    DroQCnnPolicy,
+    DroQMultiInputPolicy,
+    DroQPolicy,
+    SinDroQCnnPolicy,
+    SinDroQMultiInputPolicy,
+    SinDroQPolicy,
+)
 from sb3_omnet.sac20.policies import SAC20Policy
 from sb3_omnet.sac20.sac20 import SAC20
 
@@ -25,7 +32,11 @@ class DroQ(SAC20):
     :param kwargs: every argument of :class:`~sb3_omnet.common.ensemble_sac.EnsembleSAC`
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": DroQPolicy}
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
+        "MlpPolicy": DroQPolicy,
+        "CnnPolicy": DroQCnnPolicy,
+        "MultiInputPolicy": DroQMultiInputPolicy,
+    }
 
     def __init__(self, policy: str | type[SAC20Policy], env: GymEnv | str, **kwargs: Any) -> None:
         kwargs.setdefault("actor_update", "after_critic")
@@ -41,5 +52,9 @@ class SinDroQ(DroQ):
     :param kwargs: every argument of :class:`~sb3_omnet.common.ensemble_sac.EnsembleSAC`
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": SinDroQPolicy}
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
+        "MlpPolicy": SinDroQPolicy,
+        "CnnPolicy": SinDroQCnnPolicy,
+        "MultiInputPolicy": SinDroQMultiInputPolicy,
+    }
     required_n_critics = 1

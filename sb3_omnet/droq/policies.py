@@ -2,6 +2,8 @@
 
 from typing import Any, ClassVar
 
+from stable_baselines3.common.torch_layers import CombinedExtractor, NatureCNN
+
 from sb3_omnet.common.policies import ConfiguredEnsemblePolicy
 
 
@@ -19,6 +21,30 @@ class SinDroQPolicy(ConfiguredEnsemblePolicy):
     """:class:`DroQPolicy` with ONE critic (Sin-DroQ)."""
 
     defaults: ClassVar[dict[str, Any]] = {**DroQPolicy.defaults, "n_critics": 1}
+
+
+class DroQCnnPolicy(DroQPolicy):
+    """:class:`DroQPolicy` for image observations (SB3's ``NatureCNN``)."""
+
+    default_features_extractor = NatureCNN
+
+
+class DroQMultiInputPolicy(DroQPolicy):
+    """:class:`DroQPolicy` for ``Dict`` observations (SB3's ``CombinedExtractor``)."""
+
+    default_features_extractor = CombinedExtractor
+
+
+class SinDroQCnnPolicy(SinDroQPolicy):
+    """:class:`SinDroQPolicy` for image observations (SB3's ``NatureCNN``)."""
+
+    default_features_extractor = NatureCNN
+
+
+class SinDroQMultiInputPolicy(SinDroQPolicy):
+    """:class:`SinDroQPolicy` for ``Dict`` observations (SB3's ``CombinedExtractor``)."""
+
+    default_features_extractor = CombinedExtractor
 
 
 MlpPolicy = DroQPolicy

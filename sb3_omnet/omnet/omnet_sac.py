@@ -24,7 +24,7 @@ from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
 
 from sb3_omnet.common.callbacks import SubnetEpisodeCallback
 from sb3_omnet.common.ensemble_sac import EnsembleSAC
-from sb3_omnet.omnet.policies import OMNetSACPolicy
+from sb3_omnet.omnet.policies import OMNetCnnPolicy, OMNetMultiInputPolicy, OMNetSACPolicy
 
 
 class OMNetSAC(EnsembleSAC):
@@ -33,7 +33,8 @@ class OMNetSAC(EnsembleSAC):
     network, layer normalisation, replay ratio 20, policy delay 20, batch 256, lr 3e-4, tau 0.005,
     gamma 0.99, learned entropy coefficient and 5000 warm-up steps.
 
-    :param policy: ``"OMNetSACPolicy"`` (alias ``"MlpPolicy"``) or a policy class
+    :param policy: ``"OMNetSACPolicy"`` (alias ``"MlpPolicy"``), ``"CnnPolicy"`` (images), ``"MultiInputPolicy"``
+        (``Dict`` observations) or a policy class
     :param env: the environment or its registered id
     :param n_target_subnets: the TD target is the min over this many distinct random subnets (the paper: 2)
     :param n_updated_subnets: how many distinct random critic subnets each gradient step trains (the paper: 1);
@@ -44,7 +45,12 @@ class OMNetSAC(EnsembleSAC):
         (``learning_rate``, ``gradient_steps``, ``policy_delay``, ``learning_starts``, ``seed``, ...)
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": OMNetSACPolicy, "OMNetSACPolicy": OMNetSACPolicy}
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
+        "MlpPolicy": OMNetSACPolicy,
+        "OMNetSACPolicy": OMNetSACPolicy,
+        "CnnPolicy": OMNetCnnPolicy,
+        "MultiInputPolicy": OMNetMultiInputPolicy,
+    }
     policy: OMNetSACPolicy
 
     def __init__(

@@ -3,6 +3,7 @@
 from typing import Any
 
 from gymnasium import spaces
+from stable_baselines3.common.torch_layers import CombinedExtractor, NatureCNN
 from stable_baselines3.common.type_aliases import Schedule
 
 from sb3_omnet.common.masks import check_subnet_config
@@ -63,6 +64,18 @@ class OMNetSACPolicy(EnsembleSACPolicy):
             data.pop(key, None)
         data.update(n_subnets=self.n_subnets, sparsity=self.sparsity, subnet_actor=self.subnet_actor)
         return data
+
+
+class OMNetCnnPolicy(OMNetSACPolicy):
+    """:class:`OMNetSACPolicy` for image observations (SB3's ``NatureCNN``, dense and shared by the subnets)."""
+
+    default_features_extractor = NatureCNN
+
+
+class OMNetMultiInputPolicy(OMNetSACPolicy):
+    """:class:`OMNetSACPolicy` for ``Dict`` observations (SB3's ``CombinedExtractor``, dense and shared by the subnets)."""
+
+    default_features_extractor = CombinedExtractor
 
 
 MlpPolicy = OMNetSACPolicy

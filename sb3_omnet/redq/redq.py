@@ -6,7 +6,7 @@ from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv
 
 from sb3_omnet.common.ensemble_sac import EnsembleSAC
-from sb3_omnet.redq.policies import REDQPolicy
+from sb3_omnet.redq.policies import REDQCnnPolicy, REDQMultiInputPolicy, REDQPolicy
 
 
 class REDQ(EnsembleSAC):
@@ -21,7 +21,11 @@ class REDQ(EnsembleSAC):
     :param kwargs: every other argument of :class:`~sb3_omnet.common.ensemble_sac.EnsembleSAC`
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": REDQPolicy}
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
+        "MlpPolicy": REDQPolicy,
+        "CnnPolicy": REDQCnnPolicy,
+        "MultiInputPolicy": REDQMultiInputPolicy,
+    }
 
     def __init__(self, policy: str | type[REDQPolicy], env: GymEnv | str, n_target_critics: int = 2, **kwargs: Any) -> None:
         kwargs.setdefault("n_updated_critics", None)

@@ -2,6 +2,8 @@
 
 from typing import Any, ClassVar
 
+from stable_baselines3.common.torch_layers import CombinedExtractor, NatureCNN
+
 from sb3_omnet.common.policies import ConfiguredEnsemblePolicy
 
 
@@ -15,6 +17,30 @@ class SinSACPolicy(ConfiguredEnsemblePolicy):
     """:class:`~sb3_omnet.common.policies.EnsembleSACPolicy` with ONE critic (Sin-SAC, SR-Sin-SAC)."""
 
     defaults: ClassVar[dict[str, Any]] = {"n_critics": 1}
+
+
+class SAC20CnnPolicy(SAC20Policy):
+    """:class:`SAC20Policy` for image observations (SB3's ``NatureCNN``)."""
+
+    default_features_extractor = NatureCNN
+
+
+class SAC20MultiInputPolicy(SAC20Policy):
+    """:class:`SAC20Policy` for ``Dict`` observations (SB3's ``CombinedExtractor``)."""
+
+    default_features_extractor = CombinedExtractor
+
+
+class SinSACCnnPolicy(SinSACPolicy):
+    """:class:`SinSACPolicy` for image observations (SB3's ``NatureCNN``)."""
+
+    default_features_extractor = NatureCNN
+
+
+class SinSACMultiInputPolicy(SinSACPolicy):
+    """:class:`SinSACPolicy` for ``Dict`` observations (SB3's ``CombinedExtractor``)."""
+
+    default_features_extractor = CombinedExtractor
 
 
 MlpPolicy = SAC20Policy

@@ -6,7 +6,14 @@ from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv
 
 from sb3_omnet.common.ensemble_sac import EnsembleSAC
-from sb3_omnet.sac20.policies import SAC20Policy, SinSACPolicy
+from sb3_omnet.sac20.policies import (
+    SAC20CnnPolicy,
+    SAC20MultiInputPolicy,
+    SAC20Policy,
+    SinSACCnnPolicy,
+    SinSACMultiInputPolicy,
+    SinSACPolicy,
+)
 
 
 class SAC20(EnsembleSAC):
@@ -21,7 +28,11 @@ class SAC20(EnsembleSAC):
     :param kwargs: every argument of :class:`~sb3_omnet.common.ensemble_sac.EnsembleSAC`
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": SAC20Policy}
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
+        "MlpPolicy": SAC20Policy,
+        "CnnPolicy": SAC20CnnPolicy,
+        "MultiInputPolicy": SAC20MultiInputPolicy,
+    }
 
     def __init__(self, policy: str | type[SAC20Policy], env: GymEnv | str, **kwargs: Any) -> None:
         kwargs.setdefault("n_updated_critics", None)
@@ -39,5 +50,9 @@ class SinSAC(SAC20):
     :param kwargs: every argument of :class:`~sb3_omnet.common.ensemble_sac.EnsembleSAC`
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": SinSACPolicy}
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
+        "MlpPolicy": SinSACPolicy,
+        "CnnPolicy": SinSACCnnPolicy,
+        "MultiInputPolicy": SinSACMultiInputPolicy,
+    }
     required_n_critics = 1

@@ -5,7 +5,14 @@ from typing import Any, ClassVar
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv
 
-from sb3_omnet.sac20.policies import SAC20Policy, SinSACPolicy
+from sb3_omnet.sac20.policies import (
+    SAC20CnnPolicy,
+    SAC20MultiInputPolicy,
+    SAC20Policy,
+    SinSACCnnPolicy,
+    SinSACMultiInputPolicy,
+    SinSACPolicy,
+)
 from sb3_omnet.sac20.sac20 import SAC20
 
 
@@ -22,7 +29,11 @@ class SRSAC(SAC20):
     :param kwargs: every argument of :class:`~sb3_omnet.common.ensemble_sac.EnsembleSAC`
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": SAC20Policy}
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
+        "MlpPolicy": SAC20Policy,
+        "CnnPolicy": SAC20CnnPolicy,
+        "MultiInputPolicy": SAC20MultiInputPolicy,
+    }
 
     def __init__(
         self, policy: str | type[SAC20Policy], env: GymEnv | str, reset_interval: int = 100_000, **kwargs: Any
@@ -50,5 +61,9 @@ class SRSinSAC(SRSAC):
     :param kwargs: every argument of :class:`SRSAC`
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": SinSACPolicy}
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
+        "MlpPolicy": SinSACPolicy,
+        "CnnPolicy": SinSACCnnPolicy,
+        "MultiInputPolicy": SinSACMultiInputPolicy,
+    }
     required_n_critics = 1

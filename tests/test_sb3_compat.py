@@ -1,0 +1,271 @@
+"""
+What SB3's own tests check for SAC (save/load, predict, determinism, callbacks, policies for images and Dict
+observations), checked for every algorithm of ours; written from reading SB3's test files, not vendored.
+"""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch as th
+from stable_baselines3 import SAC, HerReplayBuffer
+from stable_baselines3.common.callbacks import (
+    CallbackList,
+    CheckpointCallback,
+    EvalCallback,
+    EveryNTimesteps,
+    StopTrainingOnMaxEpisodes,
+    StopTrainingOnNoModelImprovement,
+    StopTrainingOnRewardThreshold,
+)
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.envs import BitFlippingEnv, FakeImageEnv, SimpleMultiObsEnv
+from stable_baselines3.common.evaluation import evaluate_policy
+
+from sb3_omnet import ALGORITHMS, SAC20, OMNetSAC
+from sb3_omnet.common.layers import MaskedLinear
+from sb3_omnet.common.policies import EnsembleActor, EnsembleCritic
+
+OURS = {name: cls for name, cls in ALGORITHMS.items() if cls is not SAC}
+TINY = dict(learning_starts=30, gradient_steps=2, policy_delay=2, batch_size=8, buffer_size=400, seed=0)
+EXTRACTOR_KWARGS = {"MlpPolicy": {}, "CnnPolicy": dict(features_dim=16), "MultiInputPolicy": dict(cnn_output_dim=16)}
+
+
+def image_env() -> gym.Env:
+    return FakeImageEnv(screen_height=36, screen_width=36, n_channels=1, discrete=False)
+
+
+def dict_env() -> gym.Env:
+    return SimpleMultiObsEnv(random_start=False, discrete_actions=False)
+
+
+def tiny(cls, policy="MlpPolicy", env="Pendulum-v1", policy_kwargs=None, **kwargs):
+    net = dict(net_arch=[16, 16], features_extractor_kwargs=EXTRACTOR_KWARGS[policy])
+    return cls(policy, env, policy_kwargs={**net, **(policy_kwargs or {})}, **{**TINY, **kwargs})
+
+
+def _assert_same_state(a: dict, b: dict) -> None:
+    assert a.keys() == b.keys()
+    for key in a:
+        assert th.equal(a[key].cpu(), b[key].cpu()), key
+
+
+def _masks(model) -> list:
+    return [
+        m.subnet_masks.masks for net in (model.actor, model.critic, model.critic_target) for m in net.modules()
+        if isinstance(m, MaskedLinear)
+    ]  # fmt: skip
+
+
+@pytest.mark.parametrize("name", sorted(OURS))
+@pytest.mark.parametrize("policy,make_env", [("CnnPolicy", image_env), ("MultiInputPolicy", dict_env)])
+def test_image_and_dict_policies_train_save_load_predict(name, policy, make_env, tmp_path):
+    cls = OURS[name]
+    env = make_env()
+    model = tiny(cls, policy, env)
+    model.learn(60)
+    assert model._n_updates == (60 - 30) * 2
+    obs = [env.observation_space.sample() for _ in range(3)]
+    batch = {k: np.stack([o[k] for o in obs]) for k in obs[0]} if isinstance(obs[0], dict) else np.stack(obs)
+    actions, _ = model.predict(batch, deterministic=True)
+    assert actions.shape == (3, *env.action_space.shape) and env.action_space.contains(actions[0].astype(np.float32))
+    single, _ = model.predict(obs[0], deterministic=True)
+    assert single.shape == env.action_space.shape
+    model.save(tmp_path / "model")
+    loaded = cls.load(tmp_path / "model", env=make_env())
+    _assert_same_state(model.policy.state_dict(), loaded.policy.state_dict())
+    np.testing.assert_array_equal(loaded.predict(batch, deterministic=True)[0], actions)
+    loaded.learn(4, reset_num_timesteps=False)
+
+
+@pytest.mark.parametrize("name", ["omnet", "sac20"])
+def test_her_with_the_multi_input_policy(name):
+    env = BitFlippingEnv(n_bits=4, continuous=True, max_steps=4)
+    her = dict(n_sampled_goal=2, goal_selection_strategy="future")
+    model = tiny(OURS[name], "MultiInputPolicy", env, replay_buffer_class=HerReplayBuffer, replay_buffer_kwargs=her)
+    model.learn(60)
+    assert isinstance(model.replay_buffer, HerReplayBuffer) and model._n_updates == 60
+
+
+@pytest.mark.parametrize("name", sorted(OURS))
+def test_actor_and_policy_save_and_load_on_their_own(name, tmp_path):
+    cls = OURS[name]
+    model = tiny(cls)
+    model.learn(40)
+    obs = np.random.default_rng(0).uniform(-1, 1, (5, 3)).astype(np.float32)
+    with th.no_grad():
+        expected = model.actor(th.as_tensor(obs), deterministic=True)
+    model.actor.save(str(tmp_path / "actor.pt"))
+    actor = type(model.actor).load(str(tmp_path / "actor.pt"))
+    assert isinstance(actor, EnsembleActor) and actor.n_subnets == model.actor.n_subnets
+    _assert_same_state(model.actor.state_dict(), actor.state_dict())
+    with th.no_grad():
+        th.testing.assert_close(actor(th.as_tensor(obs), deterministic=True), expected, rtol=0, atol=0)
+    np.testing.assert_array_equal(actor.predict(obs, deterministic=True)[0], model.predict(obs, deterministic=True)[0])
+
+    model.critic.save(str(tmp_path / "critic.pt"))
+    critic = EnsembleCritic.load(str(tmp_path / "critic.pt"))
+    _assert_same_state(model.critic.state_dict(), critic.state_dict())
+    action = th.zeros(5, 1)
+    critic.set_training_mode(False)  # DroQ's dropout off in both
+    model.critic.set_training_mode(False)
+    with th.no_grad():
+        th.testing.assert_close(
+            critic.all_q_values(th.as_tensor(obs), action), model.critic.all_q_values(th.as_tensor(obs), action)
+        )
+
+    model.policy.save(str(tmp_path / "policy.pt"))
+    policy = type(model.policy).load(str(tmp_path / "policy.pt"))
+    _assert_same_state(model.policy.state_dict(), policy.state_dict())
+    np.testing.assert_array_equal(policy.predict(obs, deterministic=True)[0], model.predict(obs, deterministic=True)[0])
+
+
+@pytest.mark.parametrize("name", sorted(OURS))
+def test_random_parameters_through_load_state_dict_and_set_parameters(name, tmp_path):
+    """SB3's save/load test: put th.rand_like values into every entry, then save and load."""
+    cls = OURS[name]
+    model = tiny(cls)
+    model.learn(40)
+    params = {k: v.clone() for k, v in model.policy.state_dict().items()}
+    model.policy.load_state_dict({k: th.rand_like(v) for k, v in params.items()})
+    new = model.policy.state_dict()
+    for key in params:
+        assert not th.allclose(params[key], new[key]), key
+    for masks in _masks(model):  # arbitrary values load as valid 0/1 masks
+        assert set(masks.unique().tolist()) == {0.0, 1.0}
+    for layer, target in zip(model.critic.q_net.linears, model.critic_target.q_net.linears):
+        if isinstance(layer, MaskedLinear):  # the target's subnets stay the critic's
+            assert target.subnet_masks is layer.subnet_masks
+    obs = np.random.default_rng(1).uniform(-1, 1, (4, 3)).astype(np.float32)
+    actions, _ = model.predict(obs, deterministic=True)
+    model.save(tmp_path / "model")
+    loaded = cls.load(tmp_path / "model", env=gym.make("Pendulum-v1"))
+    _assert_same_state(new, loaded.policy.state_dict())
+    np.testing.assert_array_equal(loaded.predict(obs, deterministic=True)[0], actions)
+
+    # set_parameters / get_parameters, SB3's generic path, with random values again
+    random_params = {
+        k: {kk: th.rand_like(vv) if vv.is_floating_point() else vv for kk, vv in v.items()} if k == "policy" else v
+        for k, v in model.get_parameters().items()
+    }
+    model.set_parameters(random_params, exact_match=True)
+    for key, value in model.policy.state_dict().items():
+        if not key.endswith("masks"):
+            assert th.equal(value, random_params["policy"][key]), key
+            continue
+        # the critic and its target hold ONE mask tensor per layer: the last of the two values loaded is kept
+        source = key.replace("critic.", "critic_target.", 1) if key.startswith("critic.") else key
+        assert th.equal(value, (random_params["policy"][source] >= 0.5).float()), key
+    model.learn(4, reset_num_timesteps=False)
+
+
+def test_optimizers_never_see_the_masks():
+    model = tiny(OMNetSAC)
+    optimised = {
+        id(p) for opt in (model.actor.optimizer, model.critic.optimizer) for g in opt.param_groups for p in g["params"]
+    }
+    masks = _masks(model)
+    assert len(masks) == 9 and not any(id(m) in optimised for m in masks)
+    assert not any(id(m) in {id(p) for p in model._target_params + model._source_params} for m in masks)  # nor Polyak
+    before = [m.clone() for m in masks]
+    model.learn(60)
+    for old, now in zip(before, masks):
+        assert th.equal(old, now)
+
+
+@pytest.mark.parametrize("name", sorted(OURS))
+def test_same_seed_same_run(name):
+    """SB3's test_deterministic: two runs with one seed give the same actions and parameters on CPU."""
+    runs = []
+    for _ in range(2):
+        model = tiny(OURS[name], seed=3)
+        model.learn(50)
+        obs = np.random.default_rng(2).uniform(-1, 1, (4, 3)).astype(np.float32)
+        runs.append((model.predict(obs)[0], model.policy.state_dict()))
+    np.testing.assert_array_equal(runs[0][0], runs[1][0])
+    _assert_same_state(runs[0][1], runs[1][1])
+
+
+@pytest.mark.parametrize("name", sorted(OURS))
+def test_sb3_callbacks(name, tmp_path):
+    model = tiny(OURS[name])
+    eval_env = make_vec_env("Pendulum-v1", n_envs=2, seed=1)
+    stop = StopTrainingOnNoModelImprovement(max_no_improvement_evals=100)
+    callbacks = CallbackList(
+        [
+            CheckpointCallback(20, str(tmp_path / "ckpt"), save_replay_buffer=True),
+            EvalCallback(eval_env, n_eval_episodes=2, eval_freq=30, best_model_save_path=str(tmp_path / "best"),
+                         callback_on_new_best=StopTrainingOnRewardThreshold(1e9), callback_after_eval=stop),
+            EveryNTimesteps(25, CheckpointCallback(1, str(tmp_path / "every"))),
+        ]
+    )  # fmt: skip
+    model.learn(60, callback=callbacks)
+    assert (tmp_path / "ckpt" / "rl_model_60_steps.zip").exists()
+    assert (tmp_path / "ckpt" / "rl_model_replay_buffer_60_steps.pkl").exists()
+    assert (tmp_path / "best" / "best_model.zip").exists()
+    assert len(list((tmp_path / "every").glob("*.zip"))) == 2  # at 25 and 50
+    model.learn(1000, callback=StopTrainingOnMaxEpisodes(max_episodes=1), reset_num_timesteps=True)
+    assert model.num_timesteps == 200  # one Pendulum episode
+    mean, _ = evaluate_policy(model, eval_env, n_eval_episodes=2)
+    assert np.isfinite(mean)
+
+
+@pytest.mark.parametrize("name", sorted(OURS))
+def test_gsde_refused_with_the_reason(name):
+    for kwargs in (dict(use_sde=True), dict(policy_kwargs=dict(use_sde=True))):
+        with pytest.raises(ValueError, match="use_sde=True is not allowed: gSDE is not supported"):
+            OURS[name]("MlpPolicy", "Pendulum-v1", **kwargs)
+    with pytest.raises(ValueError, match="log_std_init=-2 is not supported: it configures gSDE"):
+        OURS[name]("MlpPolicy", "Pendulum-v1", policy_kwargs=dict(log_std_init=-2))
+    # SB3 ignores these without gSDE; so do we
+    model = OURS[name](
+        "MlpPolicy", "Pendulum-v1", sde_sample_freq=4, use_sde_at_warmup=True, policy_kwargs=dict(use_expln=False)
+    )
+    assert not model.use_sde
+
+
+def test_sb3_sac_policy_class_refused_with_the_reason():
+    from stable_baselines3.sac.policies import SACPolicy
+
+    with pytest.raises(ValueError, match=r"policy=.*SACPolicy.* is not supported by OMNetSAC: use one of"):
+        OMNetSAC(SACPolicy, "Pendulum-v1")
+
+
+def test_critic_features_extractor_gets_no_gradient_from_the_actor_loss():
+    """The actor's backward runs before the critic's optimizer step: it must not leave gradients in the critic."""
+    model = tiny(SAC20, "CnnPolicy", image_env())
+    model.learn(40)
+    obs = th.as_tensor(model.replay_buffer.observations[:8, 0])
+    model.critic.zero_grad(set_to_none=True)
+    model._actor_update(obs, None, model._ent_coef())
+    assert all(p.grad is None for p in model.critic.parameters())
+    assert any(p.grad is not None for p in model.actor.features_extractor.parameters())
+
+
+@pytest.mark.parametrize("name", ["omnet", "sac20"])
+def test_share_features_extractor(name):
+    """SB3's option: one extractor, trained by the actor's loss only, not in the critic's optimizer."""
+    model = tiny(OURS[name], "CnnPolicy", image_env(), policy_kwargs=dict(share_features_extractor=True))
+    assert model.critic.features_extractor is model.actor.features_extractor
+    assert model.critic_target.features_extractor is not model.actor.features_extractor
+    extractor = {id(p) for p in model.actor.features_extractor.parameters()}
+    assert not any(id(p) in extractor for g in model.critic.optimizer.param_groups for p in g["params"])
+    before = [p.clone() for p in model.actor.features_extractor.parameters()]
+    model.learn(40)
+    assert any(not th.equal(b, p) for b, p in zip(before, model.actor.features_extractor.parameters()))
+
+
+def test_discrete_observations():
+    class DiscreteObs(gym.Env):
+        observation_space = gym.spaces.Discrete(4)
+        action_space = gym.spaces.Box(-1, 1, (1,))
+
+        def reset(self, *, seed=None, options=None):
+            super().reset(seed=seed)
+            return 0, {}
+
+        def step(self, action):
+            return int(self.np_random.integers(4)), float(action[0]), False, False, {}
+
+    model = tiny(OMNetSAC, env=DiscreteObs())
+    model.learn(50)
+    assert model.predict(2)[0].shape == (1,)

@@ -158,7 +158,9 @@ def main(argv: list[str] | None = None) -> None:
         parser.error(f"--seconds {args.seconds}: use a number > 0")
     py_spy = shutil.which("py-spy")
     if py_spy is None:
-        parser.error("py-spy is not installed: pip install py-spy")
+        message = 'needs py-spy: pip install "sb3-omnet[profile]" (or -e ".[profile]")'
+        print(f"python -m benchmarks.phases: error: {message}", file=sys.stderr)
+        raise SystemExit(2)
     results = {row: profile(row, args, py_spy) for row in args.rows}
     command = "python -m benchmarks.phases " + shlex.join(argv if argv is not None else sys.argv[1:])
     text = table(command, args, results)

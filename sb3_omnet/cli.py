@@ -28,6 +28,7 @@ algorithm does not accept, a bad value) print one line and exit with code 2.
 
 import argparse
 import difflib
+import importlib.util
 import runpy
 import sys
 from collections.abc import Callable, Sequence
@@ -43,6 +44,17 @@ from sb3_omnet.presets import HYPERPARAMS_DIR
 COMMANDS = (
     "train", "enjoy", "record-video", "sweep", "sweep-status", "plot", "maze-visitation", "trajectories", "diagnose"
 )  # fmt: skip
+
+
+#: optional modules -> the extra that installs them (``pip install "sb3-omnet[EXTRA]"``)
+EXTRAS = {"moviepy": "video", "pygame": "video", "seaborn": "plots", "scipy": "plots", "pandas": "plots"}
+#: the optional modules each command needs before it starts
+NEEDS = {"record-video": ("moviepy",)}
+
+
+def _missing_extra(command: str, module: str) -> None:
+    extra = EXTRAS[module]
+    _fail(command, f"needs the optional package {module!r}: pip install \"sb3-omnet[{extra}]\" (or -e \".[{extra}]\")")
 
 
 def _fail(command: str, message: str) -> None:
@@ -330,7 +342,15 @@ def main(argv: Sequence[str] | None = None) -> None:
                 "trajectories": commands.trajectories, "diagnose": commands.diagnose}  # fmt: skip
     if command not in handlers:
         _fail(command, f"unknown command (allowed: {', '.join(COMMANDS)})")
+    for module in NEEDS.get(command, ()):
+        if importlib.util.find_spec(module) is None:
+            _missing_extra(command, module)
     try:
         handlers[command](rest)
     except commands.CommandError as error:
         _fail(command, str(error))
+    except ModuleNotFoundError as error:  # an optional package imported on the way
+        top = (error.name or "").partition(".")[0]
+        if top not in EXTRAS:
+            raise
+        _missing_extra(command, top)

@@ -283,3 +283,33 @@ def test_resume_with_other_eval_episodes_is_a_usage_error(tmp_path):
     callback = EvalCallback(gym.make("Pendulum-v1"), n_eval_episodes=2)
     with pytest.raises(UsageError, match="--eval-episodes 2 does not match the 3"):
         _restore_evaluations(callback, str(path), up_to=100)
+
+
+@pytest.mark.parametrize(
+    "command,module,extra",
+    [(["record-video", "--algo", "omnet", "--env", "Pendulum-v1"], "moviepy", "video"),
+     (["plot", "runs", "-o", "figures"], "seaborn", "plots")],
+)  # fmt: skip
+def test_a_missing_optional_package_is_one_line_naming_its_extra(tmp_path, monkeypatch, capsys, command, module, extra):
+    from sb3_omnet import cli as cli_module
+    from sb3_omnet.analysis import commands
+
+    monkeypatch.setitem(sys.modules, module, None)  # as if not installed: importing it raises ModuleNotFoundError
+    if command[0] == "plot":  # a command that imports the package on its way
+        monkeypatch.setattr(commands, "plot", lambda argv: __import__(module))
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as exit_info:
+        cli_module.main(command)
+    assert exit_info.value.code == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and f"needs the optional package {module!r}" in lines[0] and f"sb3-omnet[{extra}]" in lines[0]
+
+
+def test_a_plain_install_has_what_the_readme_sweep_needs():
+    """README: `pip install -e .`, then `sb3-omnet sweep main -f sweeps/main`: Ray (and the trial lock) come with it."""
+    from importlib.metadata import requires
+
+    plain = {r.split(";")[0].split(">")[0].split("=")[0].strip() for r in requires("sb3-omnet") or [] if "extra ==" not in r}
+    assert {"ray", "filelock"} <= plain
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    assert "pip install -e . " in readme and "sb3-omnet sweep main -f sweeps/main" in readme

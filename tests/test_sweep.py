@@ -199,8 +199,8 @@ def test_a_finished_trial_with_other_settings_is_never_overwritten(tmp_path):
         run_sweep([other], tmp_path, {})
 
 
-def test_a_trial_locked_by_a_live_process_is_left_alone_and_a_stale_lock_is_taken_over(tmp_path):
-    import socket
+def test_a_trial_locked_by_a_live_process_is_left_alone_and_a_killed_holder_leaves_no_stale_lock(tmp_path):
+    import signal
 
     from sb3_omnet.sweeps.grid import Trial
     from sb3_omnet.sweeps.trials import LOCK_FILE, TrialRejected, run_trial
@@ -208,12 +208,18 @@ def test_a_trial_locked_by_a_live_process_is_left_alone_and_a_stale_lock_is_take
     trial = Trial("omnet", "omnet", "Pendulum-v1", 0, 300, ("learning_rate:-1.0",), ())  # rejected at once if run
     run = tmp_path / trial.name
     run.mkdir(parents=True)
-    (run / LOCK_FILE).write_text(f"{socket.gethostname()} {os.getpid()}")  # a live process holds it
-    assert run_trial(trial, tmp_path)["elsewhere"] is True
-    assert not (run / "train.log").exists()
-    dead = subprocess.Popen([sys.executable, "-c", "pass"])
-    dead.wait()
-    (run / LOCK_FILE).write_text(f"{socket.gethostname()} {dead.pid}")  # its process is gone
-    with pytest.raises(TrialRejected):
+    holder = subprocess.Popen(  # another process holds the trial's lock, then dies without releasing it
+        [sys.executable, "-c", f"import sys, filelock; lock = filelock.FileLock({str(run / LOCK_FILE)!r}); lock.acquire(); "
+         "print('held', flush=True); sys.stdin.read()"],
+        stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        assert run_trial(trial, tmp_path)["elsewhere"] is True
+        assert not (run / "train.log").exists()
+    finally:
+        holder.send_signal(signal.SIGKILL)
+        holder.wait()
+    with pytest.raises(TrialRejected):  # the kernel released the dead process's lock
         run_trial(trial, tmp_path)
-    assert "=== attempt 1" in (run / "train.log").read_text() and not (run / LOCK_FILE).exists()
+    assert "=== attempt 1" in (run / "train.log").read_text()

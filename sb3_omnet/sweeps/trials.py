@@ -14,6 +14,8 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+from filelock import FileLock, Timeout
+
 from sb3_omnet.common.checkpoints import atomic_write, latest_checkpoint
 from sb3_omnet.sweeps.grid import Trial
 
@@ -65,31 +67,23 @@ def _alive(pid: int) -> bool:
 @contextlib.contextmanager
 def trial_lock(run: Path) -> Iterator[bool]:
     """
-    Hold ``<run>/trial.lock`` (created exclusively, naming host and pid) while a trial runs, so that two sweeps on
-    one folder never train the same trial at once. A lock left by a dead process of this host is taken over.
+    Hold an exclusive lock on ``<run>/trial.lock`` while a trial runs, so that two sweeps on one folder never train
+    the same trial at once. The lock is an OS file lock (``filelock``): the kernel releases it when its process
+    dies, so a crashed process or host leaves no stale lock behind (the file itself stays, unlocked).
 
     :return: (as context) whether this process holds the lock
     """
     run.mkdir(parents=True, exist_ok=True)
-    path = run / LOCK_FILE
-    for _ in range(2):
-        try:
-            descriptor = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
-        except FileExistsError:
-            host, _, pid = path.read_text().partition(" ")
-            if host == socket.gethostname() and not _alive(int(pid or 0)):
-                path.unlink(missing_ok=True)  # stale: its process is gone
-                continue
-            yield False
-            return
-        with os.fdopen(descriptor, "w") as file:
-            file.write(f"{socket.gethostname()} {os.getpid()}")
-        try:
-            yield True
-        finally:
-            path.unlink(missing_ok=True)
+    lock = FileLock(run / LOCK_FILE, timeout=0)
+    try:
+        lock.acquire()
+    except Timeout:
+        yield False
         return
-    yield False
+    try:
+        yield True
+    finally:
+        lock.release()
 
 
 def trial_state(folder: str | Path, trial: Trial) -> str:

@@ -54,7 +54,7 @@ NEEDS = {"record-video": ("moviepy",)}
 
 def _missing_extra(command: str, module: str) -> None:
     extra = EXTRAS[module]
-    _fail(command, f"needs the optional package {module!r}: pip install \"sb3-omnet[{extra}]\" (or -e \".[{extra}]\")")
+    _fail(command, f'needs the optional package {module!r}: pip install "sb3-omnet[{extra}]" (or -e ".[{extra}]")')
 
 
 def _fail(command: str, message: str) -> None:

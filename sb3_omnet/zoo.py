@@ -22,6 +22,7 @@ from sb3_omnet import ALGORITHMS
 from sb3_omnet.common.checkpoints import AtomicCheckpointCallback, replay_buffer_of
 from sb3_omnet.common.ensemble_sac import EnsembleSAC
 from sb3_omnet.common.tensorboard import TensorBoardLayoutCallback
+from sb3_omnet.common.value_bias import ValueBiasCallback
 from sb3_omnet.presets import ZOO_KEYS
 
 NET_ARCHS = {"small": [64, 64], "medium": [256, 256], "big": [400, 300]}
@@ -150,7 +151,22 @@ class OMNetExperimentManager(ExperimentManager):
                 )
             if getattr(callback, "log_path", "") is None:  # a measuring callback (value bias, positions): the run folder
                 callback.log_path = self.save_path  # type: ignore[attr-defined]
+            if isinstance(callback, ValueBiasCallback) and callback.eval_env is None:
+                callback.eval_env = self._env_like_training()
         self.callbacks.append(TensorBoardLayoutCallback())
+
+    def _env_like_training(self) -> VecEnv:
+        """
+        One env made by rl_zoo3's factory as the training envs are (their ``env_kwargs``, ``env_wrapper``, frame
+        stacking, channel order), with rl_zoo3's evaluation normalisation: ``VecNormalize`` not updating its
+        statistics (the callback syncs them from training) and not normalising rewards (the callback does).
+        """
+        eval_kwargs = self.eval_env_kwargs
+        self.eval_env_kwargs = self.env_kwargs  # the training envs' kwargs, with the evaluation env's normalisation
+        try:
+            return self.create_envs(1, eval_env=True)
+        finally:
+            self.eval_env_kwargs = eval_kwargs
 
     def _load_pretrained_agent(self, hyperparams: dict[str, Any], env: VecEnv) -> BaseAlgorithm:
         model = super()._load_pretrained_agent(hyperparams, env)

@@ -58,3 +58,96 @@ def test_bias_callback_runs_for_every_kind_of_algorithm(cls, tmp_path):
     saved = np.load(tmp_path / "value_bias.npz")
     assert saved["timesteps"].tolist() == [60, 120, 180] and np.all(np.isfinite(saved["normalized_std"]))
     assert "bias/normalized_mean" in (tmp_path / "progress.csv").read_text()
+
+
+class Offset(gym.ObservationWrapper, gym.utils.RecordConstructorArgs):
+    """Adds ``shift`` to every observation: an env whose observations show whether the wrapper was applied."""
+
+    def __init__(self, env, shift=100.0):
+        gym.utils.RecordConstructorArgs.__init__(self, shift=shift)
+        super().__init__(env)
+        self.shift = shift
+        box = env.observation_space
+        self.observation_space = gym.spaces.Box(box.low + shift, box.high + shift, box.shape, box.dtype)
+
+    def observation(self, observation):
+        return observation + self.shift
+
+
+class Opaque(gym.ObservationWrapper):
+    def observation(self, observation):
+        return observation
+
+
+def _measured_observations(model, callback):
+    seen = []
+    original = callback.critic_estimate
+
+    def capture(observations, actions):
+        seen.append(observations)
+        return original(observations, actions)
+
+    callback.critic_estimate = capture
+    callback.init_callback(model)
+    callback.measure()
+    return np.concatenate(seen)
+
+
+def test_bias_is_measured_on_an_env_built_as_the_training_env(tmp_path):
+    """The training env's wrappers and env kwargs are kept (the old callback made a bare gym.make(id))."""
+    from stable_baselines3.common.env_util import make_vec_env
+
+    env = make_vec_env("Pendulum-v1", n_envs=1, seed=0, wrapper_class=Offset, wrapper_kwargs=dict(shift=100.0),
+                       env_kwargs=dict(g=2.0))  # fmt: skip
+    model = SAC20("MlpPolicy", env, learning_starts=10, batch_size=8, policy_kwargs=dict(net_arch=[8]), seed=0)
+    model.set_logger(configure(str(tmp_path), ["csv"]))
+    callback = ValueBiasCallback(n_pairs=10, keep_first=10, log_path=str(tmp_path))
+    observations = _measured_observations(model, callback)
+    assert observations.shape == (10, 3)  # cos, sin in [-1, 1] and the angular velocity in [-8, 8], each + 100
+    assert observations[:, :2].min() >= 99.0 - 1e-4 and observations[:, 2].min() >= 92.0 - 1e-4
+    assert callback.eval_env.get_attr("unwrapped")[0].g == 2.0
+
+    opaque = SAC20("MlpPolicy", make_vec_env("Pendulum-v1", n_envs=1, wrapper_class=Opaque), policy_kwargs=dict(net_arch=[8]))
+    opaque.set_logger(configure(str(tmp_path), ["csv"]))
+    with pytest.raises(ValueError, match=r"wrapper.*Opaque do not record their arguments.*pass eval_env"):
+        ValueBiasCallback().init_callback(opaque)
+
+
+def test_bias_with_vec_normalize_sees_the_training_statistics_and_rewards(tmp_path):
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    env = VecNormalize(make_vec_env("Pendulum-v1", n_envs=1, seed=0), norm_reward=True)
+    model = SAC20("MlpPolicy", env, learning_starts=10, batch_size=8, policy_kwargs=dict(net_arch=[8]), seed=0)
+    model.learn(60)
+    model.set_logger(configure(str(tmp_path), ["csv"]))
+    callback = ValueBiasCallback(n_pairs=10, keep_first=10, log_path=str(tmp_path))
+    observations = _measured_observations(model, callback)
+    eval_env = callback.eval_env
+    assert isinstance(eval_env, VecNormalize) and not eval_env.training and not eval_env.norm_reward
+    np.testing.assert_array_equal(eval_env.obs_rms.mean, env.obs_rms.mean)  # synced at the measurement
+    raw = eval_env.get_original_obs()  # the last raw observation: the normalised one was what the critic saw
+    assert np.abs(observations).max() <= env.clip_obs and not np.allclose(observations[-1:], raw)
+
+
+def test_cli_value_bias_env_has_the_training_wrappers(tmp_path, monkeypatch):
+    """Under sb3-omnet train, rl_zoo3's env factory builds the env: the paper's observation-noise wrapper included."""
+    from sb3_omnet import cli
+
+    seen = []
+    original = ValueBiasCallback.critic_estimate
+
+    def capture(self, observations, actions):
+        seen.append(observations)
+        return original(self, observations, actions)
+
+    monkeypatch.setattr(ValueBiasCallback, "critic_estimate", capture)
+    monkeypatch.chdir(tmp_path)
+    cli.main(["train", "--algo", "sac20", "--env", "Pendulum-v1", "-n", "120", "--seed", "0", "-params",
+              "learning_starts:50", "gradient_steps:1", "policy_delay:1", "batch_size:16",
+              "policy_kwargs:dict(net_arch=[8])",
+              "env_wrapper:[{'sb3_omnet.common.wrappers.EpisodeObservationNoise': {'sigma_max': 50.0}}]",
+              "callback:[{'sb3_omnet.common.value_bias.ValueBiasCallback': {'eval_freq': 100, 'n_pairs': 20}}]"])  # fmt: skip
+    assert len(seen) == 1
+    # Pendulum's observations lie in [-8, 8]; the episode's offset, drawn in [-50, 50] per dimension, shows
+    assert np.abs(seen[0]).max() > 8.0

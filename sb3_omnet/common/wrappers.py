@@ -8,12 +8,13 @@ from gymnasium import spaces
 from gymnasium.utils import seeding
 
 
-class EpisodeObservationNoise(gym.ObservationWrapper):
+class EpisodeObservationNoise(gym.ObservationWrapper, gym.utils.RecordConstructorArgs):
     """
     The paper's generalisation test (Section 4.3): at every reset draw ``sigma ~ U[-sigma_max, sigma_max]``, one
     value per observation dimension, and add it to every observation of that episode. The noise has its own
     generator, seeded by the reset seed (so the wrapped env's own randomness is unchanged). Use the same wrapper
-    for training and evaluation; from the command line, as an rl_zoo3 ``env_wrapper`` hyperparameter::
+    for training and evaluation (the wrapped env's ``spec`` records it, so ``gym.make(env.spec)`` rebuilds it); from
+    the command line, as an rl_zoo3 ``env_wrapper`` hyperparameter::
 
         env_wrapper: [{"sb3_omnet.common.wrappers.EpisodeObservationNoise": {"sigma_max": 0.1}}]
 
@@ -26,6 +27,7 @@ class EpisodeObservationNoise(gym.ObservationWrapper):
             raise ValueError(f"observation_space={env.observation_space} is not supported: the noise needs a Box space")
         if isinstance(sigma_max, bool) or not isinstance(sigma_max, (int, float)) or not 0 <= sigma_max < np.inf:
             raise ValueError(f"sigma_max={sigma_max!r} is not allowed: use a finite number >= 0")
+        gym.utils.RecordConstructorArgs.__init__(self, sigma_max=sigma_max)  # so that env.spec can rebuild it
         super().__init__(env)
         self.sigma_max = float(sigma_max)
         box = env.observation_space

@@ -2,7 +2,14 @@
 
 import numpy as np
 import torch as th
-from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.callbacks import BaseCallback, ConvertCallback
+from stable_baselines3.common.type_aliases import MaybeCallback
+
+
+def callback_list(callback: MaybeCallback) -> list[BaseCallback]:
+    """:return: what ``learn(callback=...)`` accepts (a callback, a function, a list of them, or ``None``) as a list"""
+    callbacks = callback if isinstance(callback, list) else [] if callback is None else [callback]
+    return [c if isinstance(c, BaseCallback) else ConvertCallback(c) for c in callbacks]
 
 
 class SubnetEpisodeCallback(BaseCallback):

@@ -28,12 +28,14 @@ import torch as th
 from gymnasium import spaces
 from stable_baselines3 import SAC
 from stable_baselines3.common.buffers import ReplayBuffer
+from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.policies import BasePolicy
-from stable_baselines3.common.type_aliases import GymEnv, PyTorchObs, Schedule
+from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, PyTorchObs, Schedule
 from stable_baselines3.common.vec_env import VecCheckNan
 
+from sb3_omnet.common.callbacks import callback_list
 from sb3_omnet.common.checkpoints import CheckpointError, atomic_write, check_model_file
 from sb3_omnet.common.diagnostics import action_gradient_stats, policy_stats
 from sb3_omnet.common.observations import map_observations
@@ -47,6 +49,7 @@ from sb3_omnet.common.policies import (
     check_observation_space,
 )
 from sb3_omnet.common.rng import restart_episodes, restore_rng_states
+from sb3_omnet.common.tensorboard import TensorBoardLayoutCallback
 
 ActorQReduction = Literal["mean", "min"]
 ActorUpdate = Literal["with_critic", "after_critic"]
@@ -322,6 +325,13 @@ class EnsembleSAC(SAC):
             raise CheckpointError(f"{path}: not a readable replay buffer ({type(error).__name__}: {error})") from error
         if not isinstance(self.replay_buffer, ReplayBuffer):
             raise CheckpointError(f"{path}: holds a {type(self.replay_buffer).__name__}, not a replay buffer")
+
+    def _init_callback(self, callback: MaybeCallback, progress_bar: bool = False) -> BaseCallback:
+        # the TensorBoard dashboard for every run that logs to TensorBoard, not only the command line's
+        callbacks = callback_list(callback)
+        if not any(isinstance(c, TensorBoardLayoutCallback) for c in callbacks):
+            callbacks.append(TensorBoardLayoutCallback())
+        return super()._init_callback(callbacks, progress_bar)
 
     def _excluded_save_params(self) -> list[str]:
         return [*super()._excluded_save_params(), "_target_params", "_source_params"]

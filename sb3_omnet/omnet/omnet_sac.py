@@ -17,12 +17,12 @@ the ensemble configuration below, with ``N = n_subnets`` members that are masked
 from typing import Any, ClassVar
 
 import numpy as np
-from stable_baselines3.common.callbacks import BaseCallback, ConvertCallback
+from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
 
-from sb3_omnet.common.callbacks import SubnetEpisodeCallback
+from sb3_omnet.common.callbacks import SubnetEpisodeCallback, callback_list
 from sb3_omnet.common.ensemble_sac import EnsembleSAC
 from sb3_omnet.omnet.policies import OMNetCnnPolicy, OMNetMultiInputPolicy, OMNetSACPolicy
 
@@ -119,8 +119,7 @@ class OMNetSAC(EnsembleSAC):
         return result
 
     def _init_callback(self, callback: MaybeCallback, progress_bar: bool = False) -> BaseCallback:
-        callbacks = callback if isinstance(callback, list) else [] if callback is None else [callback]
-        callbacks = [c if isinstance(c, BaseCallback) else ConvertCallback(c) for c in callbacks]
+        callbacks = callback_list(callback)
         if self._finite_actor_subnets and not any(isinstance(c, SubnetEpisodeCallback) for c in callbacks):
             callbacks.insert(0, SubnetEpisodeCallback())
         return super()._init_callback(callbacks, progress_bar)

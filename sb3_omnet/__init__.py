@@ -2,6 +2,7 @@
 
 from importlib.metadata import PackageNotFoundError, version
 
+from sb3_contrib import TQC, CrossQ
 from stable_baselines3 import SAC
 from stable_baselines3.common.base_class import BaseAlgorithm
 
@@ -20,7 +21,7 @@ except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0.0.0"
 
 #: every algorithm of the paper's comparison; ``SAC`` is Stable-Baselines3's own (replay ratio 1)
-ALGORITHMS: dict[str, type[BaseAlgorithm]] = {
+PAPER_ALGORITHMS: dict[str, type[BaseAlgorithm]] = {
     "omnet": OMNetSAC,
     "sac": SAC,
     "sac20": SAC20,
@@ -31,13 +32,21 @@ ALGORITHMS: dict[str, type[BaseAlgorithm]] = {
     "sindroq": SinDroQ,
     "srsinsac": SRSinSAC,
 }
+#: the sb3-contrib baselines users compare with today, re-exported as SAC is, with their own papers' settings
+CONTRIB_ALGORITHMS: dict[str, type[BaseAlgorithm]] = {"crossq": CrossQ, "tqc": TQC}
+#: every algorithm the command line, the sweeps and the analyses know
+ALGORITHMS: dict[str, type[BaseAlgorithm]] = {**PAPER_ALGORITHMS, **CONTRIB_ALGORITHMS}
 
 __all__ = [
     "ALGORITHMS",
+    "CONTRIB_ALGORITHMS",
+    "PAPER_ALGORITHMS",
     "REDQ",
     "SAC",
     "SAC20",
     "SRSAC",
+    "TQC",
+    "CrossQ",
     "DroQ",
     "EnsembleSAC",
     "OMNetSAC",

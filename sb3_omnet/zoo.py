@@ -80,9 +80,9 @@ def _sample_common(trial: optuna.Trial) -> dict[str, Any]:
 def register() -> None:
     """Add this package's algorithms and samplers to rl_zoo3's tables (idempotent)."""
     zoo_utils.ALGOS.update(ALGORITHMS)
-    for name in ALGORITHMS:
-        if name == "sac":
-            continue  # rl_zoo3's own SAC sampler
+    for name, algorithm in ALGORITHMS.items():
+        if not issubclass(algorithm, EnsembleSAC):
+            continue  # SB3's SAC, CrossQ, TQC: rl_zoo3's own samplers
         sampler = {"omnet": sample_omnet_params, "droq": sample_droq_params, "sindroq": sample_droq_params}.get(
             name, sample_sac_family_params
         )

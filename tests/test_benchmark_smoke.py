@@ -21,7 +21,7 @@ def test_benchmark_writes_its_table_and_json(tmp_path):
     )  # fmt: skip
     record = json.loads((tmp_path / "train_step_Pendulum-v1.json").read_text())
     results = record["results"]
-    assert set(results) >= {"sb3 SAC(gradient_steps=20)", "sac20", "redq", "omnet"}
+    assert set(results) >= {"sb3 SAC(gradient_steps=20)", "sac20", "redq", "omnet", "crossq", "tqc"}
     assert results["sb3 SAC(gradient_steps=20)"]["vs_sb3_sac"] == 1.0 and results["redq"]["flops_vs_redq"] == 1.0
     # one critic subnet trained per step: far fewer FLOPs than REDQ's ten critics
     assert results["omnet"]["flops_vs_redq"] < 0.35 and results["omnet"]["mflops_per_gradient_step"] > 0

@@ -313,3 +313,18 @@ def test_a_plain_install_has_what_the_readme_sweep_needs():
     assert {"ray", "filelock"} <= plain
     readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
     assert "pip install -e . " in readme and "sb3-omnet sweep main -f sweeps/main" in readme
+
+
+@pytest.mark.parametrize("algo", ["crossq", "tqc"])
+def test_sb3_contrib_baselines_train_from_our_hyperparameter_files(tmp_path, algo):
+    from sb3_omnet.analysis.flops import flops_of_preset
+    from sb3_omnet.presets import PAPER_ENVS, paper_hyperparams
+
+    cli("train", "--algo", algo, "--env", "Pendulum-v1", "-n", "150", "--seed", "0", "-f", "logs", "--eval-freq", "100",
+        "--eval-episodes", "1", "-params", "learning_starts:100", "batch_size:16", "policy_kwargs:dict(net_arch=[16, 16])",
+        cwd=tmp_path)  # fmt: skip
+    (run,) = (tmp_path / "logs" / algo).glob("Pendulum-v1_*")
+    assert (run / "Pendulum-v1.zip").is_file() and (run / "evaluations.npz").is_file()
+    for env in PAPER_ENVS:  # every paper env has an entry (the sources are in the file's header)
+        assert paper_hyperparams(algo, env)["learning_starts"] in (5000, 10000)
+    assert flops_of_preset(algo, "Pendulum-v1") > 0

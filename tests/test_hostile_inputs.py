@@ -6,12 +6,13 @@ import gymnasium as gym
 import numpy as np
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
-from stable_baselines3 import SAC
 
 from sb3_omnet import ALGORITHMS
-from sb3_omnet.common.ensemble_sac import NonFiniteError
+from sb3_omnet.common.ensemble_sac import EnsembleSAC, NonFiniteError
 
-OURS = sorted(name for name, cls in ALGORITHMS.items() if cls is not SAC)  # SB3's own SAC keeps SB3's own checks
+OURS = sorted(
+    name for name, cls in ALGORITHMS.items() if issubclass(cls, EnsembleSAC)
+)  # SB3's SAC, CrossQ, TQC: their own checks
 
 
 class SpacesEnv(gym.Env):

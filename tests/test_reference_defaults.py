@@ -11,7 +11,7 @@ from stable_baselines3.common.distributions import SquashedDiagGaussianDistribut
 from stable_baselines3.common.torch_layers import FlattenExtractor
 
 import sb3_omnet.common.ensemble_sac as ensemble_sac
-from sb3_omnet import ALGORITHMS, SRSAC, DroQ, OMNetSAC, SinDroQ
+from sb3_omnet import PAPER_ALGORITHMS, SRSAC, DroQ, OMNetSAC, SinDroQ
 from sb3_omnet.common.diagnostics import action_gradient_stats, policy_stats
 from sb3_omnet.common.layers import EnsembleMLP
 from sb3_omnet.common.policies import EnsembleCritic
@@ -73,12 +73,12 @@ def test_unknown_init_is_refused():
 # --- presets: the baseline code's defaults on the paper's MuJoCo envs ----------------------------------------------
 
 
-@pytest.mark.parametrize("algo", sorted(ALGORITHMS))
+@pytest.mark.parametrize("algo", sorted(PAPER_ALGORITHMS))
 def test_presets_use_the_baseline_code_defaults_on_the_paper_envs(algo):
     for env_id in PAPER_ENVS:
         kwargs = paper_hyperparams(algo, env_id)
         assert kwargs["target_entropy"] == MBPO_TARGET_ENTROPY[env_id]
-        if ALGORITHMS[algo] is not SAC:  # SB3's own SAC policy has no init option
+        if PAPER_ALGORITHMS[algo] is not SAC:  # SB3's own SAC policy has no init option
             assert kwargs["policy_kwargs"]["init"] == "xavier"
     for env_id in ("Pendulum-v1", "PointMaze2D-v0", "SomeOther-v0"):  # elsewhere: SB3's defaults, as before
         kwargs = paper_hyperparams(algo, env_id)

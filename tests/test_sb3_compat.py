@@ -7,7 +7,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import torch as th
-from stable_baselines3 import SAC, HerReplayBuffer
+from stable_baselines3 import HerReplayBuffer
 from stable_baselines3.common.callbacks import (
     CallbackList,
     CheckpointCallback,
@@ -22,10 +22,11 @@ from stable_baselines3.common.envs import BitFlippingEnv, FakeImageEnv, SimpleMu
 from stable_baselines3.common.evaluation import evaluate_policy
 
 from sb3_omnet import ALGORITHMS, SAC20, OMNetSAC
+from sb3_omnet.common.ensemble_sac import EnsembleSAC
 from sb3_omnet.common.layers import MaskedLinear
 from sb3_omnet.common.policies import EnsembleActor, EnsembleCritic
 
-OURS = {name: cls for name, cls in ALGORITHMS.items() if cls is not SAC}
+OURS = {name: cls for name, cls in ALGORITHMS.items() if issubclass(cls, EnsembleSAC)}
 TINY = dict(learning_starts=30, gradient_steps=2, policy_delay=2, batch_size=8, buffer_size=400, seed=0)
 EXTRACTOR_KWARGS = {"MlpPolicy": {}, "CnnPolicy": dict(features_dim=16), "MultiInputPolicy": dict(cnn_output_dim=16)}
 

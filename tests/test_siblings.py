@@ -6,13 +6,27 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import torch as th
+from sb3_contrib import TQC, CrossQ
 from stable_baselines3 import SAC
 
-from sb3_omnet import ALGORITHMS, REDQ, SAC20, SRSAC, DroQ, OMNetSAC, SinDroQ, SinSAC, SRSinSAC
+from sb3_omnet import (
+    ALGORITHMS,
+    CONTRIB_ALGORITHMS,
+    PAPER_ALGORITHMS,
+    REDQ,
+    SAC20,
+    SRSAC,
+    DroQ,
+    OMNetSAC,
+    SinDroQ,
+    SinSAC,
+    SRSinSAC,
+)
+from sb3_omnet.common.ensemble_sac import EnsembleSAC
 from sb3_omnet.presets import PAPER_ENVS, paper_hyperparams
 from tests.conftest import Recorder, fill_buffer
 
-OURS = {name: cls for name, cls in ALGORITHMS.items() if cls is not SAC}
+OURS = {name: cls for name, cls in ALGORITHMS.items() if issubclass(cls, EnsembleSAC)}
 SMALL = dict(net_arch=[32, 32])
 
 
@@ -24,8 +38,10 @@ def small(cls, env="Pendulum-v1", policy_kwargs=None, **kwargs):
 
 
 def test_every_algorithm_of_the_paper_is_exported():
-    assert set(ALGORITHMS) == {"omnet", "sac", "sac20", "redq", "droq", "srsac", "sinsac", "sindroq", "srsinsac"}
-    assert ALGORITHMS["sac"] is SAC  # SB3's own SAC, replay ratio 1
+    assert set(PAPER_ALGORITHMS) == {"omnet", "sac", "sac20", "redq", "droq", "srsac", "sinsac", "sindroq", "srsinsac"}
+    assert PAPER_ALGORITHMS["sac"] is SAC  # SB3's own SAC, replay ratio 1
+    assert {"crossq": CrossQ, "tqc": TQC} == CONTRIB_ALGORITHMS  # sb3-contrib's, re-exported
+    assert ALGORITHMS == {**PAPER_ALGORITHMS, **CONTRIB_ALGORITHMS}
 
 
 @pytest.mark.parametrize(

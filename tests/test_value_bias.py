@@ -1,6 +1,7 @@
 import gymnasium as gym
 import numpy as np
 import pytest
+from sb3_contrib import TQC, CrossQ
 from stable_baselines3 import SAC
 from stable_baselines3.common.logger import configure
 
@@ -49,7 +50,7 @@ def test_bias_is_critic_minus_soft_return_over_the_kept_states(tmp_path):
     assert saved["mean"].tolist() == pytest.approx([3.0 - mean_g])
 
 
-@pytest.mark.parametrize("cls", [OMNetSAC, SAC20, SAC])
+@pytest.mark.parametrize("cls", [OMNetSAC, SAC20, SAC, CrossQ, TQC])
 def test_bias_callback_runs_for_every_kind_of_algorithm(cls, tmp_path):
     model = cls("MlpPolicy", "Pendulum-v1", learning_starts=50, batch_size=16, policy_kwargs=dict(net_arch=[8]), seed=0)
     model.set_logger(configure(str(tmp_path), ["csv"]))

@@ -106,7 +106,8 @@ class ValueBiasCallback(BaseCallback):
     ``n_pairs`` (s, a) pairs are collected, and compare the critic's estimate (mean over critics or subnets) with
     the soft Monte-Carlo return. Logs ``bias/mean`` (mean of Q - G), ``bias/normalized_mean`` and
     ``bias/normalized_std`` (Q - G divided by ``max(|mean G|, 10)``) and ``bias/mc_return``, and appends them to
-    ``<log_path>/value_bias.npz``. Works for every algorithm of this package and for SB3's SAC.
+    ``<log_path>/value_bias.npz``. Works for every algorithm of this package, SB3's SAC and sb3-contrib's CrossQ and
+    TQC (whose estimate is the mean of its critics' quantiles).
 
     :param eval_env: an env built as the training env (a gymnasium env, a VecEnv of one env, or an id); ``None``: built
         like the training env, by rl_zoo3's env factory under ``sb3-omnet train`` (wrappers, ``env_kwargs``,
@@ -205,7 +206,8 @@ class ValueBiasCallback(BaseCallback):
         if hasattr(critic, "all_q_values"):
             q = critic.all_q_values(obs, act).mean(dim=0)
         else:
-            q = th.cat(critic(obs, act), dim=1).mean(dim=1, keepdim=True)
+            out = critic(obs, act)  # SB3's SAC and CrossQ: one (B, 1) tensor per critic; TQC: (B, critics, quantiles)
+            q = (th.cat(out, dim=1) if isinstance(out, (tuple, list)) else out.flatten(1)).mean(dim=1, keepdim=True)
         return q.cpu().numpy().reshape(-1)
 
     def measure(self) -> dict[str, float]:

@@ -1,12 +1,15 @@
 """
-``sb3-omnet``: the command line. ``train``, ``enjoy`` and ``record-video`` are rl_zoo3's own commands with this
-package's algorithms registered and its hyperparameter files as the default configuration::
+``sb3-omnet``: the command line. ``train``, ``enjoy``, ``record-video``, ``push-to-hub`` and ``load-from-hub`` are
+rl_zoo3's own commands with this package's algorithms registered and its hyperparameter files as the default
+configuration::
 
     sb3-omnet train --algo omnet --env Hopper-v4 --seed 0 -tb runs --eval-freq 5000 --save-freq 10000
     sb3-omnet train --algo omnet --env Hopper-v4 --resume logs/omnet/Hopper-v4_1/rl_model_100000_steps.zip
     sb3-omnet train --algo omnet --env Hopper-v4 --run-folder runs/omnet-seed0   # this exact run folder
     sb3-omnet enjoy --algo omnet --env Hopper-v4 -f logs --exp-id 1
     sb3-omnet record-video --algo omnet --env Hopper-v4 -f logs --exp-id 1 -n 1000
+    sb3-omnet push-to-hub --algo omnet --env Hopper-v4 -f logs --exp-id 1 -orga ORGANIZATION
+    sb3-omnet load-from-hub --algo omnet --env Hopper-v4 -f logs -orga ORGANIZATION
 
 ``sweep`` runs a grid of such trainings on Ray (an embedded local Ray, or a cluster with ``--address``);
 ``sweep-status`` shows how far a sweep got::
@@ -42,7 +45,8 @@ from sb3_omnet.common.checkpoints import latest_checkpoint
 from sb3_omnet.presets import HYPERPARAMS_DIR
 
 COMMANDS = (
-    "train", "enjoy", "record-video", "sweep", "sweep-status", "plot", "maze-visitation", "trajectories", "diagnose"
+    "train", "enjoy", "record-video", "push-to-hub", "load-from-hub", "sweep", "sweep-status", "plot", "maze-visitation",
+    "trajectories", "diagnose",
 )  # fmt: skip
 
 
@@ -192,6 +196,24 @@ def record_video(argv: list[str]) -> None:
     _run_zoo("record-video", argv, lambda: runpy.run_module("rl_zoo3.record_video", run_name="__main__"))
 
 
+def push_to_hub(argv: list[str]) -> None:
+    """``sb3-omnet push-to-hub``: rl_zoo3's ``push_to_hub`` (evaluate, model card, upload to the Hugging Face Hub)."""
+    if "--help" not in argv and "-h" not in argv:
+        _check_common("push-to-hub", _preparse("push-to-hub", argv))
+    from sb3_omnet import hub
+
+    _run_zoo("push-to-hub", argv, hub.push_to_hub)
+
+
+def load_from_hub(argv: list[str]) -> None:
+    """``sb3-omnet load-from-hub``: rl_zoo3's ``load_from_hub`` (a shared model into rl_zoo3's log layout)."""
+    if "--help" not in argv and "-h" not in argv:
+        _check_common("load-from-hub", _preparse("load-from-hub", argv))
+    from sb3_omnet import hub
+
+    _run_zoo("load-from-hub", argv, hub.load_from_hub)
+
+
 def _sweep_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="sb3-omnet sweep", description="Run a grid of trainings on Ray.")
     parser.add_argument("grid", nargs="?", help="a grid file, or the name of a shipped grid (main, sparsity, ...)")
@@ -337,7 +359,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     command, rest = argv[0], argv[1:]
     from sb3_omnet.analysis import commands
 
-    handlers = {"train": train, "enjoy": enjoy, "record-video": record_video, "sweep": sweep, "sweep-status": sweep_status,
+    handlers = {"train": train, "enjoy": enjoy, "record-video": record_video, "push-to-hub": push_to_hub,
+                "load-from-hub": load_from_hub, "sweep": sweep, "sweep-status": sweep_status,
                 "plot": commands.plot, "maze-visitation": commands.maze_visitation,
                 "trajectories": commands.trajectories, "diagnose": commands.diagnose}  # fmt: skip
     if command not in handlers:

@@ -328,3 +328,60 @@ def test_sb3_contrib_baselines_train_from_our_hyperparameter_files(tmp_path, alg
     for env in PAPER_ENVS:  # every paper env has an entry (the sources are in the file's header)
         assert paper_hyperparams(algo, env)["learning_starts"] in (5000, 10000)
     assert flops_of_preset(algo, "Pendulum-v1") > 0
+
+
+def test_push_to_hub_and_load_from_hub_without_a_network(trained, tmp_path, monkeypatch):
+    """rl_zoo3's Hub commands with our algorithm: what the Hub would get, and a model loaded back that enjoy runs.
+    Only the Hub's network calls are replaced (a local folder plays the Hub)."""
+    import shutil
+
+    import huggingface_hub
+    import huggingface_sb3
+    import requests
+
+    from sb3_omnet import cli as cli_module
+
+    remote = tmp_path / "hub-remote"
+
+    class FakeApi:
+        def __init__(self, *args, **kwargs):
+            pass
+
+        def create_repo(self, repo_id, **kwargs):
+            return f"https://huggingface.co/{repo_id}"
+
+        def snapshot_download(self, repo_id, local_dir, **kwargs):
+            Path(local_dir).mkdir(parents=True, exist_ok=True)
+
+        def upload_folder(self, repo_id, folder_path, **kwargs):
+            shutil.copytree(folder_path, remote / repo_id, dirs_exist_ok=True)
+
+    monkeypatch.setattr(huggingface_hub, "HfApi", FakeApi)
+
+    def download(repo_id, filename):  # as the Hub answers: a missing file is an HTTP error (404)
+        path = remote / repo_id / filename
+        if not path.is_file():
+            raise requests.exceptions.HTTPError(f"404: {filename}")
+        return str(path)
+
+    monkeypatch.setattr(huggingface_sb3, "load_from_hub", download)
+    monkeypatch.chdir(trained)
+    cli_module.main(["push-to-hub", "--algo", "omnet", "--env", "Pendulum-v1", "-f", "logs", "--exp-id", "1", "-orga", "me",
+                     "--no-render"])  # fmt: skip
+    repo = remote / "me" / "omnet-Pendulum-v1"
+    for name in ("omnet-Pendulum-v1.zip", "config.yml", "args.yml", "env_kwargs.yml", "train_eval_metrics.zip", "README.md"):
+        assert (repo / name).is_file(), name
+    card = (repo / "README.md").read_text()
+    assert "OMNetSAC" in card and "sb3-omnet load-from-hub --algo omnet --env Pendulum-v1 -orga me" in card
+    assert "rl_zoo3.load_from_hub" not in card and "pip install sb3-omnet" in card
+
+    cli_module.main(
+        ["load-from-hub", "--algo", "omnet", "--env", "Pendulum-v1", "-f", str(tmp_path / "shared"), "-orga", "me"]
+    )
+    (run,) = (tmp_path / "shared" / "omnet").glob("Pendulum-v1_*")
+    loaded = OMNetSAC.load(run / "Pendulum-v1.zip")
+    original = OMNetSAC.load(trained / "logs" / "omnet" / "Pendulum-v1_1" / "Pendulum-v1.zip")
+    for key, value in original.policy.state_dict().items():
+        assert th.equal(loaded.policy.state_dict()[key], value), key
+    cli("enjoy", "--algo", "omnet", "--env", "Pendulum-v1", "-f", str(tmp_path / "shared"), "--exp-id", "1", "-n", "20",
+        "--no-render", cwd=tmp_path)  # fmt: skip

@@ -51,7 +51,7 @@ COMMANDS = (
 
 
 #: optional modules -> the extra that installs them (``pip install "sb3-omnet[EXTRA]"``)
-EXTRAS = {"moviepy": "video", "pygame": "video", "seaborn": "plots", "scipy": "plots", "pandas": "plots"}
+EXTRAS = {"moviepy": "video", "pygame": "video", "seaborn": "plots", "scipy": "plots", "pandas": "plots", "wandb": "track"}
 #: the optional modules each command needs before it starts
 NEEDS = {"record-video": ("moviepy",)}
 
@@ -158,6 +158,8 @@ def train(argv: list[str]) -> None:
         if newest is None:
             _fail("train", f"--resume {folder}: no complete checkpoint (model zip with its replay buffer) in that folder")
         argv[argv.index("-i") + 1] = str(newest)
+    if "--track" in argv and importlib.util.find_spec("wandb") is None:
+        _missing_extra("train", "wandb")
     args = _preparse("train", argv)
     if "--help" not in argv and "-h" not in argv:
         _check_common("train", args)

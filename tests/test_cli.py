@@ -385,3 +385,30 @@ def test_push_to_hub_and_load_from_hub_without_a_network(trained, tmp_path, monk
         assert th.equal(loaded.policy.state_dict()[key], value), key
     cli("enjoy", "--algo", "omnet", "--env", "Pendulum-v1", "-f", str(tmp_path / "shared"), "--exp-id", "1", "-n", "20",
         "--no-render", cwd=tmp_path)  # fmt: skip
+
+
+def test_track_logs_our_scalars_to_weights_and_biases_offline(tmp_path):
+    """rl_zoo3's --track, in W&B's offline mode: the run's record log holds our scalars, the custom ones included."""
+    pytest.importorskip("wandb")
+    env = {"WANDB_MODE": "offline", "WANDB_DIR": str(tmp_path), "WANDB_SILENT": "true"}
+    result = subprocess.run(
+        [sys.executable, "-m", "sb3_omnet", *train_args(300, "--track", "--wandb-project-name", "sb3-omnet-test")],
+        cwd=tmp_path, capture_output=True, text=True, timeout=600, env={**os.environ, "PYTHONWARNINGS": "ignore", **env},
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr[-3000:]
+    (log,) = (tmp_path / "wandb").glob("offline-run-*/run-*.wandb")  # protobuf records: the keys are plain bytes
+    records = log.read_bytes()
+    for key in ("rollout/ep_rew_mean", "train/critic_loss", "train/entropy", "train/q_grad_norm", "subnets/actor_updates_0"):
+        assert key.encode() in records, key
+    assert b"sb3-omnet-test" in records  # the project
+
+
+def test_track_without_wandb_is_one_line_naming_the_extra(tmp_path, monkeypatch, capsys):
+    from sb3_omnet import cli as cli_module
+
+    monkeypatch.setitem(sys.modules, "wandb", None)
+    with pytest.raises(SystemExit) as exit_info:
+        cli_module.main(["train", "--algo", "omnet", "--env", "Pendulum-v1", "--track"])
+    assert exit_info.value.code == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert "needs the optional package 'wandb'" in line and "sb3-omnet[track]" in line

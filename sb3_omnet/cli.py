@@ -51,9 +51,10 @@ COMMANDS = (
 
 
 #: optional modules -> the extra that installs them (``pip install "sb3-omnet[EXTRA]"``)
-EXTRAS = {"moviepy": "video", "pygame": "video", "seaborn": "plots", "scipy": "plots", "pandas": "plots", "wandb": "track"}
+EXTRAS = {"moviepy": "video", "pygame": "video", "seaborn": "plots", "scipy": "plots", "pandas": "plots", "rliable": "plots",
+          "wandb": "track"}  # fmt: skip
 #: the optional modules each command needs before it starts
-NEEDS = {"record-video": ("moviepy",)}
+NEEDS = {"record-video": ("moviepy",), "plot": ("rliable",)}
 
 
 def _missing_extra(command: str, module: str) -> None:

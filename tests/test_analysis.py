@@ -10,7 +10,8 @@ import pytest
 import sb3_omnet
 from sb3_omnet.analysis.figures import normalized_scores, seed_scores
 from sb3_omnet.analysis.maze_maps import subnet_paths
-from sb3_omnet.analysis.runs import bootstrap_ci, find_runs, group_runs
+from sb3_omnet.analysis.runs import find_runs, group_runs
+from sb3_omnet.analysis.statistics import aggregate_estimates, curve_interval, improvement_probabilities, score_matrices
 from sb3_omnet.analysis.visitation import load_positions, visitation_counts, visited_fraction
 from sb3_omnet.cli import main
 from sb3_omnet.envs.maze import START, WALLS, first_wall_hit
@@ -64,13 +65,55 @@ def test_negative_returns_have_no_normalized_score(tmp_path):
     assert np.isnan(table["a"]["normalized"]["Pendulum-v1"]) and table["a"]["raw"]["Pendulum-v1"] == -200.0
 
 
-def test_bootstrap_ci_brackets_the_mean_and_narrows_with_more_seeds():
+def test_curve_interval_brackets_the_mean_and_narrows_with_more_seeds():
     rng = np.random.default_rng(0)
     few, many = rng.normal(size=(3, 1)), rng.normal(size=(300, 1))
     for values in (few, many):
-        low, high = bootstrap_ci(values)
+        low, high = curve_interval(values)
         assert values.min() <= low[0] <= values.mean() <= high[0] <= values.max()
-    assert np.ptp(bootstrap_ci(many)) < np.ptp(bootstrap_ci(few))
+    assert np.ptp(curve_interval(many)) < np.ptp(curve_interval(few))
+    # reproducible: the same seed, the same band
+    np.testing.assert_array_equal(curve_interval(few)[0], curve_interval(few)[0])
+
+
+def test_rliable_statistics_on_runs_whose_answer_is_known(tmp_path):
+    """Two envs, 5 seeds: "a" scores 2x "b" on every run of both envs, and "b" a constant: every number is known."""
+    seeds = range(5)
+    for env in ("Hopper-v4", "Walker2d-v4"):
+        for seed in seeds:
+            _run(tmp_path, "a", "omnet", env, seed, [[0, 0], [100 + 10 * seed] * 2])
+            _run(tmp_path, "b", "sac", env, seed, [[0, 0], [50, 50]])
+    groups = group_runs(find_runs(tmp_path))
+    best = dict.fromkeys(("Hopper-v4", "Walker2d-v4"), 120.0)  # a's mean over seeds: 100 + 10 * 2
+    matrices, envs = score_matrices(groups, last_steps=1000, best=best)
+    assert envs == ["Hopper-v4", "Walker2d-v4"] and matrices["a"].shape == (5, 2)
+    np.testing.assert_allclose(matrices["a"][:, 0], [(100 + 10 * s) / 120 for s in seeds])
+    stats = aggregate_estimates(matrices, reps=500)
+    # b: every score 50/120, so every estimate and interval is that value; its optimality gap is 1 - 50/120
+    for name, value in (("iqm", 50 / 120), ("mean", 50 / 120), ("optimality_gap", 1 - 50 / 120)):
+        assert stats["b"][name] == pytest.approx([value] * 3)
+    # a: mean of (100..140)/120 = 1; IQM of 10 scores (2 per seed) trims the lowest and highest 25 %
+    scores = np.sort(matrices["a"].ravel())
+    assert stats["a"]["mean"][0] == pytest.approx(1.0) and stats["a"]["iqm"][0] == pytest.approx(scores[2:8].mean(), rel=0.05)
+    assert stats["a"]["mean"][1] < 1.0 < stats["a"]["mean"][2]  # a bootstrap interval around it
+    # optimality gap: how far below 1 the scores fall on average (the ones above count 0)
+    assert stats["a"]["optimality_gap"][0] == pytest.approx(np.mean(np.maximum(1 - scores, 0)))
+    # every run of a beats every run of b: P(a > b) = 1; P(b > a) = 0
+    assert improvement_probabilities(matrices, "a", reps=200)["b"] == pytest.approx([1.0, 1.0, 1.0])
+    assert improvement_probabilities(matrices, "b", reps=200)["a"] == pytest.approx([0.0, 0.0, 0.0])
+
+
+def test_plot_writes_the_rliable_statistics(tmp_path):
+    for env in ("Hopper-v4", "Walker2d-v4"):
+        for seed in range(3):
+            _run(tmp_path / "runs", "omnet", "omnet", env, seed, [[0, 0], [100 + seed, 100 + seed]])
+            _run(tmp_path / "runs", "redq", "redq", env, seed, [[0, 0], [90 - seed, 90 - seed]])
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), "--last-steps", "1000", "--no-flops"])
+    for name in ("aggregate_metrics.png", "performance_profiles.png", "probability_of_improvement.png"):
+        assert (tmp_path / "fig" / name).stat().st_size > 0
+    data = json.loads((tmp_path / "fig" / "summary.json").read_text())["rliable"]
+    assert data["of"] == "omnet" and data["improvements"]["redq"] == pytest.approx([1.0, 1.0, 1.0])
+    assert "| P(omnet > redq) | 1.000 [1.000, 1.000] |" in (tmp_path / "fig" / "summary.md").read_text()
 
 
 def test_plot_command_writes_figures_and_the_tables_behind_them(tmp_path, capsys):

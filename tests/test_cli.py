@@ -261,8 +261,9 @@ def test_a_run_killed_with_sigkill_resumes_from_its_last_complete_checkpoint(tmp
 
 
 def test_rl_zoo3_plotting_reads_our_runs(tmp_path):
-    cli("train", "--algo", "omnet", "--env", "Pendulum-v1", "-n", "300", "--seed", "0", "--eval-freq", "100",
-        "--eval-episodes", "2", *TINY, cwd=tmp_path)  # fmt: skip
+    for seed in ("0", "1"):  # rl_zoo3's statistics need two runs or more
+        cli("train", "--algo", "omnet", "--env", "Pendulum-v1", "-n", "300", "--seed", seed, "--eval-freq", "100",
+            "--eval-episodes", "2", *TINY, cwd=tmp_path)  # fmt: skip
     result = subprocess.run(
         [sys.executable, "-m", "rl_zoo3.cli", "all_plots", "-a", "omnet", "-e", "Pendulum-v1", "-f", "logs", "--no-display",
          "-o", str(tmp_path / "plot")],
@@ -270,6 +271,14 @@ def test_rl_zoo3_plotting_reads_our_runs(tmp_path):
     )  # fmt: skip
     assert result.returncode == 0, result.stderr[-2000:]
     assert "Pendulum-v1" in result.stdout and (tmp_path / "plot.pkl").is_file()
+    # its rliable statistics on our runs (rl_zoo3 normalizes only the envs it knows; ours keep their raw scores)
+    result = subprocess.run(
+        [sys.executable, "-m", "rl_zoo3.cli", "plot_from_file", "-i", str(tmp_path / "plot.pkl"), "--rliable", "--versus",
+         "-o", str(tmp_path / "rliable")],
+        cwd=tmp_path, capture_output=True, text=True, timeout=300, env={**os.environ, "MPLBACKEND": "Agg"},
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert "Computing bootstrap CI" in result.stdout and (tmp_path / "rliable").stat().st_size > 0, result.stdout[-2000:]
 
 
 def test_resume_with_other_eval_episodes_is_a_usage_error(tmp_path):

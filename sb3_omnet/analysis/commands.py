@@ -89,14 +89,46 @@ def plot(argv: list[str]) -> None:
         "Evaluation returns:",
         figures.returns_markdown(groups, args.steps),
     ]
+    stats = _rliable_statistics(groups, table, runs, args.last_steps)
+    if stats is not None:
+        sections.insert(2, stats.pop("markdown"))
+        written += figures.plot_statistics(stats["aggregates"], {k: np.array(v) for k, v in stats["profiles"].items()},
+                                           np.array(stats["taus"]), stats["improvements"], stats["of"], out)  # fmt: skip
     bias = figures.value_bias_markdown(bias_curves)
     markdown = "\n\n".join(sections + ([bias] if bias else []))
     if curves is None:
         markdown += "\n\nThe normalized score is not defined here (a best average return <= 0): no normalized-score curves."
-    data = {"normalized_scores": table, "flops_vs_redq": flops, "runs": [str(r.path) for r in runs]}
+    data = {"normalized_scores": table, "flops_vs_redq": flops, "rliable": stats, "runs": [str(r.path) for r in runs]}
     _write(out, "summary", markdown, data)
     print(markdown)
     print(f"wrote {', '.join(str(p) for p in written)} and {out / 'summary.md'}, {out / 'summary.json'}")
+
+
+def _rliable_statistics(groups: dict, table: dict[str, dict], runs: list[Run], last_steps: int) -> dict[str, Any] | None:
+    """
+    rliable's statistics of the normalized scores (:mod:`sb3_omnet.analysis.statistics`), with the probability of
+    improvement of the OMNet label (the first whose algorithm is ``omnet``) over each other; ``None`` where the
+    normalized score is not defined (a best average return <= 0) or fewer than two labels cover every env.
+    """
+    from sb3_omnet.analysis import statistics
+
+    best: dict[str, float] = {}
+    for entry in table.values():
+        for env, score in entry["raw"].items():
+            best[env] = max(best.get(env, -np.inf), score)
+    if any(b <= 0 for b in best.values()):
+        return None
+    matrices, envs = statistics.score_matrices(groups, last_steps, best)
+    if len(matrices) < 2:
+        return None
+    of = next((r.label for r in runs if r.algo == "omnet" and r.label in matrices), None)
+    taus = np.linspace(0.0, 1.25, 51)
+    aggregates = statistics.aggregate_estimates(matrices)
+    improvements = statistics.improvement_probabilities(matrices, of) if of is not None else {}
+    profiles = statistics.performance_profiles(matrices, taus)
+    markdown = statistics.statistics_markdown(aggregates, improvements, of, envs, {k: len(v) for k, v in matrices.items()})
+    return {"aggregates": aggregates, "improvements": improvements, "of": of, "taus": taus.tolist(),
+            "profiles": {k: v.tolist() for k, v in profiles.items()}, "markdown": markdown}  # fmt: skip
 
 
 def _model_file(run: Run) -> Path | None:

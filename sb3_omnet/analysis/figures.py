@@ -13,7 +13,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 
-from sb3_omnet.analysis.runs import Run, bootstrap_ci, common_curve, group_runs
+from sb3_omnet.analysis.runs import Run, common_curve, group_runs, seed_scores
+from sb3_omnet.analysis.statistics import curve_interval
 
 Groups = dict[tuple[str, str], list[Run]]
 
@@ -43,7 +44,7 @@ def _band(ax: plt.Axes, steps: np.ndarray, values: np.ndarray, label: str) -> No
     marker = "o" if len(steps) <= 20 else None  # single or sparse evaluations stay visible
     line = ax.plot(steps, mean, marker=marker, markersize=3, label=f"{label} ({len(values)} seed{'s' * (len(values) > 1)})")[0]
     if len(values) > 1:
-        low, high = bootstrap_ci(values)
+        low, high = curve_interval(values)
         ax.fill_between(steps, low, high, color=line.get_color(), alpha=0.2, linewidth=0)
 
 
@@ -58,15 +59,8 @@ def plot_learning_curves(groups: Groups, out: str | Path) -> list[Path]:
         ax.set(title=env, xlabel="env steps", ylabel="evaluation return")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
-    fig.suptitle("Learning curves: mean across seeds, 95% bootstrap CI of the mean", fontsize=10, y=1.02)
+    fig.suptitle("Learning curves: mean across seeds, 95% bootstrap CI of the mean (rliable)", fontsize=10, y=1.02)
     return save_figure(fig, out, "learning_curves")
-
-
-def seed_scores(runs: list[Run], last_steps: int) -> np.ndarray:
-    """:return: per run, the mean evaluation return over its evaluations in the last ``last_steps`` env steps"""
-    steps, values = common_curve(runs)
-    window = steps > steps.max() - last_steps
-    return values[:, window].mean(axis=1)
 
 
 def normalized_scores(groups: Groups, last_steps: int) -> dict[str, dict]:
@@ -217,3 +211,46 @@ def returns_markdown(groups: Groups, steps: list[int] | None = None) -> str:
             per_seed = ", ".join(f"{v:.1f}" for v in column)
             lines.append(f"| {label} | {env} | {step} | {column.mean():.1f} ± {column.std():.1f} | {per_seed} |")
     return "\n".join(lines)
+
+
+def plot_statistics(
+    aggregates: dict[str, dict[str, list]],
+    profiles: dict[str, np.ndarray],
+    taus: np.ndarray,
+    improvements: dict[str, list[float]],
+    of: str | None,
+    out: str | Path,
+) -> list[Path]:
+    """The aggregate metrics with their intervals, the performance profiles and the probabilities of improvement."""
+    labels = list(aggregates)
+    fig, axes = plt.subplots(1, 3, figsize=(11, 0.5 + 0.45 * len(labels)), squeeze=False)
+    for ax, (name, title) in zip(axes[0], (("iqm", "IQM"), ("mean", "mean"), ("optimality_gap", "optimality gap"))):
+        for row, label in enumerate(labels):
+            point, low, high = aggregates[label][name]
+            ax.plot([low, high], [row, row], linewidth=6, alpha=0.4)
+            ax.plot([point], [row], "k|", markersize=12)
+        ax.set_yticks(range(len(labels)), labels if ax is axes[0][0] else [""] * len(labels))
+        ax.set_title(title, fontsize=9)
+        ax.grid(axis="x", alpha=0.3)
+    fig.suptitle("Normalized score: point estimate and 95% stratified-bootstrap CI (rliable)", fontsize=9, y=1.04)
+    written = save_figure(fig, out, "aggregate_metrics")
+
+    fig, ax = plt.subplots(figsize=(5.0, 3.6))
+    for label, (profile, low, high) in profiles.items():
+        line = ax.plot(taus, profile, label=label)[0]
+        ax.fill_between(taus, low, high, color=line.get_color(), alpha=0.2, linewidth=0)
+    ax.set(xlabel="normalized score tau", ylabel="fraction of runs with score > tau", title="Performance profiles")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    written += save_figure(fig, out, "performance_profiles")
+
+    if improvements and of is not None:
+        fig, ax = plt.subplots(figsize=(5.0, 0.6 + 0.4 * len(improvements)))
+        for row, (point, low, high) in enumerate(improvements.values()):
+            ax.plot([low, high], [row, row], linewidth=6, alpha=0.4)
+            ax.plot([point], [row], "k|", markersize=12)
+        ax.axvline(0.5, color="grey", linestyle="--", linewidth=1)
+        ax.set_yticks(range(len(improvements)), [f"P({of} > {other})" for other in improvements])
+        ax.set(xlim=(0, 1), xlabel="probability of improvement (95% CI)")
+        written += save_figure(fig, out, "probability_of_improvement")
+    return written

@@ -12,7 +12,8 @@ import numpy as np
 import torch as th
 
 from sb3_omnet.analysis.figures import Groups, plt, save_figure
-from sb3_omnet.analysis.runs import bootstrap_ci, common_curve
+from sb3_omnet.analysis.runs import common_curve
+from sb3_omnet.analysis.statistics import curve_interval
 from sb3_omnet.analysis.visitation import load_positions, visitation_counts, visited_fraction
 from sb3_omnet.envs.maze import GOAL, GOAL_RADIUS, GOAL_REWARD, START, WALLS
 
@@ -92,7 +93,7 @@ def plot_success(rates: dict[str, tuple[np.ndarray, np.ndarray]], out: str | Pat
     for label, (steps, values) in rates.items():
         line = ax.plot(steps, values.mean(axis=0), marker="o", markersize=3, label=f"{label} ({len(values)} seeds)")[0]
         if len(values) > 1:
-            low, high = bootstrap_ci(values)
+            low, high = curve_interval(values)
             ax.fill_between(steps, low, high, color=line.get_color(), alpha=0.2, linewidth=0)
     ax.set(xlabel="env steps", ylabel="success rate (deterministic evaluation)", ylim=(-0.05, 1.05))
     ax.grid(alpha=0.3)

@@ -126,20 +126,8 @@ def common_curve(runs: list[Run]) -> tuple[np.ndarray, np.ndarray]:
     return steps, values
 
 
-def bootstrap_ci(
-    values: np.ndarray, level: float = 0.95, n_resamples: int = 2000, seed: int = 0
-) -> tuple[np.ndarray, np.ndarray]:
-    """
-    Percentile bootstrap confidence interval of the mean over the first axis (seeds).
-
-    :param values: shape (n_seeds, ...)
-    :param level: confidence level
-    :param n_resamples: bootstrap resamples
-    :param seed: seed of the resampling (so figures are reproducible)
-    :return: lower and upper bounds, shape ``values.shape[1:]``
-    """
-    rng = np.random.default_rng(seed)
-    picks = rng.integers(0, len(values), size=(n_resamples, len(values)))
-    means = values[picks].mean(axis=1)
-    tail = (1 - level) / 2 * 100
-    return np.percentile(means, tail, axis=0), np.percentile(means, 100 - tail, axis=0)
+def seed_scores(runs: list[Run], last_steps: int) -> np.ndarray:
+    """:return: per run, the mean evaluation return over its evaluations in the last ``last_steps`` env steps"""
+    steps, values = common_curve(runs)
+    window = steps > steps.max() - last_steps
+    return values[:, window].mean(axis=1)

@@ -1,0 +1,137 @@
+"""
+Statistics of run results with rliable (Agarwal et al., "Deep RL at the Edge of the Statistical Precipice", 2021):
+stratified-bootstrap confidence intervals of the IQM, the mean and the optimality gap of the paper's normalized
+scores, performance profiles, and the probability that one algorithm improves on another.
+
+The scores are the paper's normalized score per run: each seed's average evaluation return over the last
+``last_steps`` env steps, divided by the best label's seed-averaged score on that env (as
+:func:`sb3_omnet.analysis.figures.normalized_scores`), so 1 is the best label on average.
+"""
+
+import warnings
+from typing import Any
+
+import numpy as np
+
+from sb3_omnet.analysis.runs import Run, seed_scores
+
+Groups = dict[tuple[str, str], list[Run]]
+#: rliable's bootstrap resamples (its own examples use 2000 and more)
+REPS = 2000
+
+
+def _rliable() -> Any:
+    from rliable import library, metrics  # the plots extra
+
+    # rliable passes numpy RandomStates to arch's bootstrap, which arch 7 calls deprecated: not the user's concern
+    warnings.filterwarnings("ignore", message="random_state is deprecated", category=FutureWarning)
+
+    return library, metrics
+
+
+def score_matrices(groups: Groups, last_steps: int, best: dict[str, float]) -> tuple[dict[str, np.ndarray], list[str]]:
+    """
+    :param groups: runs per (label, env)
+    :param last_steps: the score's window (the paper: the last 50K env steps)
+    :param best: per env, the normalizing score (the best label's seed-averaged score)
+    :return: per label, normalized scores of shape ``(runs, envs)`` (rliable's layout; seeds beyond the fewest any env
+        has are left out, so every env has as many runs), and the envs, in column order; labels missing an env are
+        left out
+    """
+    envs = sorted({env for _, env in groups})
+    matrices: dict[str, np.ndarray] = {}
+    for label in sorted({label for label, _ in groups}):
+        if not all((label, env) in groups for env in envs):
+            continue
+        columns = [seed_scores(groups[(label, env)], last_steps) / best[env] for env in envs]
+        runs = min(len(column) for column in columns)
+        matrices[label] = np.stack([column[:runs] for column in columns], axis=1)
+    return matrices, envs
+
+
+def aggregate_estimates(matrices: dict[str, np.ndarray], reps: int = REPS, seed: int = 0) -> dict[str, dict[str, list]]:
+    """
+    :return: per label, for ``iqm``, ``mean`` and ``optimality_gap`` (threshold 1): ``[point, low, high]`` with rliable's
+        95 % stratified-bootstrap interval
+    """
+    library, metrics = _rliable()
+
+    def aggregates(scores: np.ndarray) -> np.ndarray:
+        return np.array(
+            [metrics.aggregate_iqm(scores), metrics.aggregate_mean(scores), metrics.aggregate_optimality_gap(scores, 1.0)]
+        )
+
+    points, intervals = library.get_interval_estimates(
+        matrices, aggregates, reps=reps, random_state=np.random.RandomState(seed)
+    )
+    names = ("iqm", "mean", "optimality_gap")
+    return {
+        label: {name: [float(points[label][i]), float(intervals[label][0, i]), float(intervals[label][1, i])]
+                for i, name in enumerate(names)}
+        for label in matrices
+    }  # fmt: skip
+
+
+def improvement_probabilities(
+    matrices: dict[str, np.ndarray], of: str, reps: int = REPS, seed: int = 0
+) -> dict[str, list[float]]:
+    """
+    :param of: the label whose improvement over each other label is estimated (OMNet's)
+    :return: per other label, ``[P(of > other), low, high]`` (rliable's Mann-Whitney probability, averaged over envs)
+    """
+    library, metrics = _rliable()
+    pairs = {other: (matrices[of], matrices[other]) for other in matrices if other != of}
+    if not pairs:
+        return {}
+    points, intervals = library.get_interval_estimates(
+        pairs, metrics.probability_of_improvement, reps=reps, random_state=np.random.RandomState(seed)
+    )
+    return {other: [float(np.ravel(points[other])[0]), *map(float, np.ravel(intervals[other]))] for other in pairs}
+
+
+def performance_profiles(
+    matrices: dict[str, np.ndarray], taus: np.ndarray, reps: int = REPS, seed: int = 0
+) -> dict[str, np.ndarray]:
+    """
+    :return: per label, rliable's score distribution (the fraction of runs, over all envs, with a normalized score above
+        each tau) and its interval: shape ``(3, len(taus))``
+    """
+    library, _ = _rliable()
+
+    def profile(scores: np.ndarray) -> np.ndarray:
+        return (scores.reshape(-1, 1) > np.asarray(taus).reshape(1, -1)).mean(axis=0)
+
+    rng = np.random.RandomState(seed)
+    points, intervals = library.get_interval_estimates(matrices, profile, reps=reps, random_state=rng)
+    return {label: np.vstack([points[label], intervals[label]]) for label in matrices}
+
+
+def curve_interval(values: np.ndarray, reps: int = REPS, level: float = 0.95, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """
+    rliable's bootstrap interval of the mean over seeds at each point of a learning curve.
+
+    :param values: shape ``(seeds, points)``
+    :return: lower and upper bounds, shape ``(points,)``
+    """
+    library, _ = _rliable()
+    (_, intervals) = library.get_interval_estimates(
+        {"curve": values[:, None, :]}, lambda s: s.mean(axis=(0, 1)), reps=reps, confidence_interval_size=level,
+        random_state=np.random.RandomState(seed),
+    )  # fmt: skip
+    return intervals["curve"][0], intervals["curve"][1]
+
+
+def statistics_markdown(aggregates: dict[str, dict[str, list]], improvements: dict[str, list[float]], of: str | None,
+                        envs: list[str], runs: dict[str, int]) -> str:  # fmt: skip
+    """:return: the rliable tables as markdown"""
+    counts = ", ".join(f"{label} {n}" for label, n in runs.items())
+    lines = [f"rliable on the normalized scores ({', '.join(envs)}; runs per env: {counts}): "
+             f"point estimate [95% stratified-bootstrap CI, {REPS} resamples].", "",
+             "| label | IQM | mean | optimality gap |", "|---|---|---|---|"]  # fmt: skip
+    for label, entry in sorted(aggregates.items(), key=lambda item: -item[1]["iqm"][0]):
+        cells = [f"{p:.3f} [{lo:.3f}, {hi:.3f}]" for p, lo, hi in (entry[k] for k in ("iqm", "mean", "optimality_gap"))]
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    if improvements and of is not None:
+        lines += ["", "| probability of improvement | estimate [95% CI] |", "|---|---|"]
+        lines += [f"| P({of} > {other}) | {p:.3f} [{lo:.3f}, {hi:.3f}] |" for other, (p, lo, hi) in improvements.items()]
+    return "\n".join(lines)

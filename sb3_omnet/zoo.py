@@ -25,7 +25,10 @@ from sb3_omnet.common.tensorboard import TensorBoardLayoutCallback
 from sb3_omnet.common.value_bias import ValueBiasCallback
 from sb3_omnet.presets import ZOO_KEYS
 
-NET_ARCHS = {"small": [64, 64], "medium": [256, 256], "big": [400, 300]}
+#: the net_arch names the samplers draw from (rl_zoo3's converter maps them to layer sizes)
+NET_ARCHS = ("small", "medium", "big")
+#: sampled values that are policy kwargs of ours, moved there after rl_zoo3's conversion
+POLICY_KWARGS = ("sparsity", "n_subnets", "dropout")
 
 
 class UsageError(Exception):
@@ -33,17 +36,13 @@ class UsageError(Exception):
 
 
 def convert_params(sampled: dict[str, Any]) -> dict[str, Any]:
-    """Turn an Optuna trial's raw values into constructor arguments (rl_zoo3's converter interface)."""
-    raw = dict(sampled)
-    params: dict[str, Any] = {
-        "gamma": 1.0 - raw.pop("one_minus_gamma"),
-        "batch_size": 2 ** raw.pop("batch_size_pow"),
-        "policy_kwargs": {"net_arch": NET_ARCHS[raw.pop("net_arch")]},
-    }
-    for key in ("sparsity", "n_subnets", "dropout"):
-        if key in raw:
-            params["policy_kwargs"][key] = raw.pop(key)
-    params.update(raw)
+    """
+    Turn an Optuna trial's raw values into constructor arguments: rl_zoo3's off-policy converter (gamma, batch-size
+    power, net_arch by name), then this package's policy kwargs (OMNet's sparsity and subnets, DroQ's dropout).
+    """
+    ours = {key: sampled[key] for key in POLICY_KWARGS if key in sampled}
+    params = hyperparams_opt.convert_offpolicy_params({k: v for k, v in sampled.items() if k not in ours})
+    params["policy_kwargs"].update(ours)
     return params
 
 

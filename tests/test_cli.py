@@ -421,3 +421,14 @@ def test_track_without_wandb_is_one_line_naming_the_extra(tmp_path, monkeypatch,
     assert exit_info.value.code == 2
     (line,) = capsys.readouterr().err.strip().splitlines()
     assert "needs the optional package 'wandb'" in line and "sb3-omnet[track]" in line
+
+
+def test_optuna_values_convert_through_rl_zoo3_then_into_our_policy_kwargs():
+    from sb3_omnet.zoo import convert_params
+
+    sampled = {"one_minus_gamma": 0.01, "batch_size_pow": 8, "learning_rate": 1e-3, "tau": 0.01, "net_arch": "big",
+               "sparsity": 0.3, "n_subnets": 4}  # fmt: skip
+    params = convert_params(sampled)
+    assert params["gamma"] == pytest.approx(0.99) and params["batch_size"] == 256
+    assert params["policy_kwargs"] == {"net_arch": [400, 300], "sparsity": 0.3, "n_subnets": 4}
+    assert (params["learning_rate"], params["tau"]) == (1e-3, 0.01) and "one_minus_gamma" not in params

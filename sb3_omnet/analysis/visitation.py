@@ -11,6 +11,7 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
 from sb3_omnet.common.checkpoints import atomic_write
+from sb3_omnet.common.validation import check_int
 
 POSITIONS_FILE = "positions.npz"
 
@@ -29,8 +30,7 @@ class PositionRecorder(BaseCallback):
 
     def __init__(self, log_path: str | None = None, save_freq: int = 1000, verbose: int = 0) -> None:
         super().__init__(verbose)
-        if isinstance(save_freq, bool) or not isinstance(save_freq, int) or save_freq < 1:
-            raise ValueError(f"save_freq={save_freq!r} is not allowed: use an int >= 1")
+        check_int("save_freq", save_freq)
         self.log_path, self.save_freq = log_path, save_freq
         self.positions: list[np.ndarray] = []
         self.timesteps: list[int] = []

@@ -50,6 +50,7 @@ from sb3_omnet.common.policies import (
 )
 from sb3_omnet.common.rng import restart_episodes, restore_rng_states
 from sb3_omnet.common.tensorboard import TensorBoardLayoutCallback
+from sb3_omnet.common.validation import check, check_int, is_int
 
 ActorQReduction = Literal["mean", "min"]
 ActorUpdate = Literal["with_critic", "after_critic"]
@@ -104,15 +105,6 @@ def _per_step(rows: th.Tensor | None, gradient_steps: int) -> list[list[int]] | 
 def _at(obs: PyTorchObs, index: int | slice) -> PyTorchObs:
     """``obs[index]`` along the first (gradient step) dimension, for a tensor or each tensor of a dict."""
     return {key: value[index] for key, value in obs.items()} if isinstance(obs, dict) else obs[index]
-
-
-def _is_int(value: Any) -> bool:
-    return isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
-
-
-def _check(condition: bool, name: str, value: Any, allowed: str) -> None:
-    if not condition:
-        raise ValueError(f"{name}={value!r} is not allowed: {allowed}")
 
 
 class EnsembleSAC(SAC):
@@ -289,7 +281,7 @@ class EnsembleSAC(SAC):
             )
         for name in ("n_updated_critics", "n_target_critics"):
             value = getattr(self, name)
-            _check(value is None or value <= n_members, name, value, f"the critic ensemble has {n_members} member(s)")
+            check(value is None or value <= n_members, name, value, f"the critic ensemble has {n_members} member(s)")
         # parameter lists for the fused Polyak update (masks are buffers: identical in both, never averaged)
         self._target_params: list[th.Tensor] = list(self.critic_target.parameters())
         self._source_params: list[th.Tensor] = list(self.critic.parameters())
@@ -645,51 +637,46 @@ class NonFiniteError(RuntimeError):
 def check_algorithm_args(args: dict[str, Any]) -> None:
     """Raise ``ValueError`` naming the first constructor argument of :class:`EnsembleSAC` that is out of range."""
     lr = args["learning_rate"]
-    _check(callable(lr) or (_is_number(lr) and lr > 0), "learning_rate", lr, "use a number > 0 or a schedule")
-    for name, low in (("buffer_size", 1), ("batch_size", 1), ("policy_delay", 1), ("target_update_interval", 1)):
-        _check(_is_int(args[name]) and args[name] >= low, name, args[name], f"use an int >= {low}")
-    _check(
-        _is_int(args["learning_starts"]) and args["learning_starts"] >= 0,
-        "learning_starts",
-        args["learning_starts"],
-        "use an int >= 0",
-    )
+    check(callable(lr) or (_is_number(lr) and lr > 0), "learning_rate", lr, "use a number > 0 or a schedule")
+    for name in ("buffer_size", "batch_size", "policy_delay", "target_update_interval"):
+        check_int(name, args[name])
+    check_int("learning_starts", args["learning_starts"], low=0)
     gs = args["gradient_steps"]
-    _check(_is_int(gs) and (gs >= 1 or gs == -1), "gradient_steps", gs, "use an int >= 1, or -1 (one per env step collected)")
-    _check(_is_number(args["tau"]) and 0 < args["tau"] <= 1, "tau", args["tau"], "use a number with 0 < tau <= 1")
-    _check(_is_number(args["gamma"]) and 0 <= args["gamma"] <= 1, "gamma", args["gamma"], "use a number with 0 <= gamma <= 1")
+    check(is_int(gs) and (gs >= 1 or gs == -1), "gradient_steps", gs, "use an int >= 1, or -1 (one per env step collected)")
+    check(_is_number(args["tau"]) and 0 < args["tau"] <= 1, "tau", args["tau"], "use a number with 0 < tau <= 1")
+    check(_is_number(args["gamma"]) and 0 <= args["gamma"] <= 1, "gamma", args["gamma"], "use a number with 0 <= gamma <= 1")
     for name in ("n_updated_critics", "n_target_critics"):
         value = args[name]
-        _check(value is None or (_is_int(value) and value >= 1), name, value, "use an int >= 1, or None for all members")
+        check(value is None or (is_int(value) and value >= 1), name, value, "use an int >= 1, or None for all members")
     reduction = args["actor_q_reduction"]
-    _check(reduction in ("mean", "min"), "actor_q_reduction", reduction, "use 'mean' or 'min'")
+    check(reduction in ("mean", "min"), "actor_q_reduction", reduction, "use 'mean' or 'min'")
     order = args["actor_update"]
-    _check(order in ("with_critic", "after_critic"), "actor_update", order, "use 'with_critic' or 'after_critic'")
+    check(order in ("with_critic", "after_critic"), "actor_update", order, "use 'with_critic' or 'after_critic'")
     interval = args["diagnostics_interval"]
-    _check(_is_int(interval) and interval >= 0, "diagnostics_interval", interval, "use an int >= 0 (0: never)")
-    _check(isinstance(args["masked_updates"], bool), "masked_updates", args["masked_updates"], "use True or False")
-    _check(args["on_nonfinite"] in ("raise", "skip"), "on_nonfinite", args["on_nonfinite"], "use 'raise' or 'skip'")
-    _check(isinstance(args["check_env_nan"], bool), "check_env_nan", args["check_env_nan"], "use True or False")
+    check(is_int(interval) and interval >= 0, "diagnostics_interval", interval, "use an int >= 0 (0: never)")
+    check(isinstance(args["masked_updates"], bool), "masked_updates", args["masked_updates"], "use True or False")
+    check(args["on_nonfinite"] in ("raise", "skip"), "on_nonfinite", args["on_nonfinite"], "use 'raise' or 'skip'")
+    check(isinstance(args["check_env_nan"], bool), "check_env_nan", args["check_env_nan"], "use True or False")
     ent = args["ent_coef"]
-    _check(_valid_ent_coef(ent), "ent_coef", ent, "use 'auto', 'auto_<initial value > 0>' or a number >= 0")
+    check(_valid_ent_coef(ent), "ent_coef", ent, "use 'auto', 'auto_<initial value > 0>' or a number >= 0")
     policy_kwargs = args["policy_kwargs"]
-    _check(policy_kwargs is None or isinstance(policy_kwargs, dict), "policy_kwargs", policy_kwargs, "use a dict or None")
+    check(policy_kwargs is None or isinstance(policy_kwargs, dict), "policy_kwargs", policy_kwargs, "use a dict or None")
     for where, value in (("use_sde", args["use_sde"]), ("policy_kwargs use_sde", (policy_kwargs or {}).get("use_sde", False))):
-        _check(
+        check(
             value is False,
             where,
             value,
             "gSDE is not supported: these algorithms explore with SAC's squashed Gaussian only (use_sde=False)",
         )
-    _check(_is_int(args["sde_sample_freq"]), "sde_sample_freq", args["sde_sample_freq"], "use an int (unused without gSDE)")
-    _check(
+    check(is_int(args["sde_sample_freq"]), "sde_sample_freq", args["sde_sample_freq"], "use an int (unused without gSDE)")
+    check(
         isinstance(args["use_sde_at_warmup"], bool),
         "use_sde_at_warmup",
         args["use_sde_at_warmup"],
         "use True or False (unused without gSDE)",
     )
     target = args["target_entropy"]
-    _check(target == "auto" or _is_number(target), "target_entropy", target, "use 'auto' or a number")
+    check(target == "auto" or _is_number(target), "target_entropy", target, "use 'auto' or a number")
 
 
 def _is_number(value: Any) -> bool:

@@ -6,6 +6,8 @@ from itertools import pairwise
 import torch as th
 from torch import nn
 
+from sb3_omnet.common.validation import is_int
+
 #: ensemble member (subnet) indices: a tensor of indices, a sequence of ints, or ``None`` for all members
 Members = th.Tensor | Sequence[int] | None
 
@@ -44,7 +46,7 @@ def check_subnet_config(n_subnets: int | None, sparsity: float) -> None:
     :param n_subnets: number of subnetworks (an int >= 2), or ``None`` for a fresh mask at every forward pass
     :param sparsity: probability that a weight is masked out, in [0, 1)
     """
-    if n_subnets is not None and (isinstance(n_subnets, bool) or not isinstance(n_subnets, int) or n_subnets < 2):
+    if n_subnets is not None and (not is_int(n_subnets) or n_subnets < 2):
         raise ValueError(
             f"n_subnets={n_subnets!r} is not allowed: use an int >= 2, or None for a fresh random mask "
             "at every forward pass (the paper's 'one is infinity' ablation)"

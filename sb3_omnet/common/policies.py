@@ -18,6 +18,7 @@ from torch import nn
 from sb3_omnet.common.layers import INITS, EnsembleMLP, Init, MaskedLinear, MemberLayerNorm, MemberLinear
 from sb3_omnet.common.masks import Members
 from sb3_omnet.common.observations import batch_size, map_observations
+from sb3_omnet.common.validation import check_int
 
 EvalSubnets = Literal["mean", "per_episode", "current"]
 EVAL_SUBNETS = ("mean", "per_episode", "current")
@@ -529,8 +530,7 @@ def check_policy_args(
             raise ValueError(f"net_arch={net_arch!r} is not allowed: use a list of positive ints, or dict(pi=[...], qf=[...])")
     if isinstance(net_arch, dict) and set(net_arch) != {"pi", "qf"}:
         raise ValueError(f"net_arch={net_arch!r} is not allowed: a dict needs exactly the keys 'pi' and 'qf'")
-    if isinstance(n_critics, bool) or not isinstance(n_critics, int) or n_critics < 1:
-        raise ValueError(f"n_critics={n_critics!r} is not allowed: use an int >= 1")
+    check_int("n_critics", n_critics)
     if not isinstance(layer_norm, bool):
         raise ValueError(f"layer_norm={layer_norm!r} is not allowed: use True or False")
     if isinstance(dropout, bool) or not isinstance(dropout, (int, float)) or not 0.0 <= dropout < 1.0:

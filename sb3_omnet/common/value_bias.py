@@ -20,6 +20,7 @@ from stable_baselines3.common.vec_env import (
 )
 
 from sb3_omnet.common.policies import EnsembleActor
+from sb3_omnet.common.validation import check_int
 
 _MONITOR = "stable_baselines3.common.monitor:Monitor"  # records episodes only: not needed to rebuild the env
 
@@ -135,8 +136,7 @@ class ValueBiasCallback(BaseCallback):
     ) -> None:
         super().__init__(verbose)
         for name, value in (("eval_freq", eval_freq), ("n_pairs", n_pairs), ("keep_first", keep_first)):
-            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                raise ValueError(f"{name}={value!r} is not allowed: use an int >= 1")
+            check_int(name, value)
         self.eval_env = _as_vec_env(eval_env)
         self.eval_freq, self.n_pairs, self.keep_first = eval_freq, n_pairs, keep_first
         self.log_path, self.seed = log_path, seed

@@ -24,6 +24,7 @@ from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
 
 from sb3_omnet.common.callbacks import SubnetEpisodeCallback, callback_list
 from sb3_omnet.common.ensemble_sac import EnsembleSAC
+from sb3_omnet.common.validation import check_int
 from sb3_omnet.omnet.policies import OMNetCnnPolicy, OMNetMultiInputPolicy, OMNetSACPolicy
 
 
@@ -66,8 +67,7 @@ class OMNetSAC(EnsembleSAC):
             if fixed in kwargs:
                 raise ValueError(f"{fixed} is fixed by OMNet; use n_target_subnets or n_updated_subnets")
         for name, value, paper in (("n_target_subnets", n_target_subnets, 2), ("n_updated_subnets", n_updated_subnets, 1)):
-            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                raise ValueError(f"{name}={value!r} is not allowed: use an int >= 1 (the paper: {paper})")
+            check_int(name, value, why=f"(the paper: {paper})")
         super().__init__(
             policy,
             env,

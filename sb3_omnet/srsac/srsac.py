@@ -5,6 +5,7 @@ from typing import Any, ClassVar
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv
 
+from sb3_omnet.common.validation import check_int
 from sb3_omnet.sac20.policies import (
     SAC20CnnPolicy,
     SAC20MultiInputPolicy,
@@ -38,8 +39,7 @@ class SRSAC(SAC20):
     def __init__(
         self, policy: str | type[SAC20Policy], env: GymEnv | str, reset_interval: int = 100_000, **kwargs: Any
     ) -> None:
-        if isinstance(reset_interval, bool) or not isinstance(reset_interval, int) or reset_interval < 1:
-            raise ValueError(f"reset_interval={reset_interval!r} is not allowed: use an int >= 1 (env steps between resets)")
+        check_int("reset_interval", reset_interval, why="(env steps between resets)")
         self.reset_interval = reset_interval
         self.n_resets = 0
         super().__init__(policy, env, **kwargs)

@@ -30,6 +30,7 @@ import gymnasium as gym
 import yaml
 
 import sb3_omnet
+from sb3_omnet.common.validation import is_int
 from sb3_omnet.presets import load_hyperparams_file
 
 GRIDS_DIR = Path(__file__).parent.parent / "grids"
@@ -195,7 +196,7 @@ def _expand_experiment(experiment: dict[str, Any], where: str) -> list[Trial]:
             raise GridError(f"{where}: unknown environment {env!r}: not a registered gymnasium id")
     seeds = _seeds(experiment.get("seeds", 1))
     n_timesteps = experiment.get("n_timesteps", 0)
-    if isinstance(n_timesteps, bool) or not isinstance(n_timesteps, int) or n_timesteps < 0:
+    if not is_int(n_timesteps) or n_timesteps < 0:
         raise GridError(f"{where}.n_timesteps: {n_timesteps!r} (use an int >= 1)")
     train_args = experiment.get("train_args", [])
     train_args = shlex.split(train_args) if isinstance(train_args, str) else [str(a) for a in train_args]

@@ -114,6 +114,28 @@ def test_plot_writes_the_rliable_statistics(tmp_path):
     data = json.loads((tmp_path / "fig" / "summary.json").read_text())["rliable"]
     assert data["of"] == "omnet" and data["improvements"]["redq"] == pytest.approx([1.0, 1.0, 1.0])
     assert "| P(omnet > redq) | 1.000 [1.000, 1.000] |" in (tmp_path / "fig" / "summary.md").read_text()
+    # one run per label: no rliable statistics (zero-width intervals would look like certainty)
+    main(
+        [
+            "plot",
+            str(tmp_path / "runs"),
+            "-o",
+            str(tmp_path / "one"),
+            "--last-steps",
+            "1000",
+            "--no-flops",
+            "--labels",
+            "omnet",
+        ]
+    )
+    for seed in (1, 2):
+        for label in ("omnet", "redq"):
+            for env in ("Hopper-v4", "Walker2d-v4"):
+                for path in (tmp_path / "runs" / label / label).glob(f"{env}_{seed + 1}"):
+                    path.rename(tmp_path / f"{label}_{env}_{seed + 1}")  # out of the runs folder
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "single"), "--last-steps", "1000", "--no-flops"])
+    assert json.loads((tmp_path / "single" / "summary.json").read_text())["rliable"] is None
+    assert not (tmp_path / "single" / "aggregate_metrics.png").exists()
 
 
 def test_plot_command_writes_figures_and_the_tables_behind_them(tmp_path, capsys):

@@ -108,7 +108,8 @@ def _rliable_statistics(groups: dict, table: dict[str, dict], runs: list[Run], l
     """
     rliable's statistics of the normalized scores (:mod:`sb3_omnet.analysis.statistics`), with the probability of
     improvement of the OMNet label (the first whose algorithm is ``omnet``) over each other; ``None`` where the
-    normalized score is not defined (a best average return <= 0) or fewer than two labels cover every env.
+    normalized score is not defined (a best average return <= 0), fewer than two labels cover every env, or a label has
+    a single run per env (its intervals would have zero width).
     """
     from sb3_omnet.analysis import statistics
 
@@ -119,7 +120,7 @@ def _rliable_statistics(groups: dict, table: dict[str, dict], runs: list[Run], l
     if any(b <= 0 for b in best.values()):
         return None
     matrices, envs = statistics.score_matrices(groups, last_steps, best)
-    if len(matrices) < 2:
+    if len(matrices) < 2 or min(len(m) for m in matrices.values()) < 2:  # one run per label: a bootstrap has nothing to say
         return None
     of = next((r.label for r in runs if r.algo == "omnet" and r.label in matrices), None)
     taus = np.linspace(0.0, 1.25, 51)

@@ -33,9 +33,11 @@ from sb3_omnet import ALGORITHMS
 
 REFERENCE, REDQ = "sb3 SAC(gradient_steps=20)", "redq"
 # row -> (library, algorithm, constructor arguments)
-ROWS: dict[str, tuple[str, str, dict[str, Any]]] = {REFERENCE: ("sb3_omnet", "sac", {"gradient_steps": 20})} | {
-    name: ("sb3_omnet", name, {}) for name in ("sac20", "sinsac", "droq", "redq", "omnet")
-} | {name: ("sb3_omnet", name, {}) for name in ("crossq", "tqc")}  # sb3-contrib's, at their defaults (replay ratio 1)
+ROWS: dict[str, tuple[str, str, dict[str, Any]]] = (
+    {REFERENCE: ("sb3_omnet", "sac", {"gradient_steps": 20})}
+    | {name: ("sb3_omnet", name, {}) for name in ("sac20", "sinsac", "droq", "redq", "omnet")}
+    | {name: ("sb3_omnet", name, {}) for name in ("crossq", "tqc")}
+)  # sb3-contrib's, at their defaults (replay ratio 1)
 SBX_ROWS: dict[str, tuple[str, str, dict[str, Any]]] = {
     "sbx SAC(gradient_steps=20)": ("sbx", "SAC", {"gradient_steps": 20}),
     "sbx SAC(gradient_steps=20, policy_delay=20)": ("sbx", "SAC", {"gradient_steps": 20, "policy_delay": 20}),

@@ -4,7 +4,7 @@ import pytest
 import torch as th
 
 from sb3_omnet.common.layers import EnsembleMLP, MaskedLinear
-from sb3_omnet.common.masks import SubnetMasks, member_rows
+from sb3_omnet.common.masks import SubnetMasks, select_members
 from sb3_omnet.common.optim import subnet_step
 from tests.conftest import reference_forward
 
@@ -112,14 +112,14 @@ def test_resample_redraws_masks():
 def test_member_rows_equal_indexing(members):
     stack = th.randn(5, 3, 2)
     expected = stack[th.as_tensor(members, dtype=th.long)]
-    assert th.equal(member_rows(stack, members), expected)
-    assert member_rows(stack, None) is stack
+    assert th.equal(select_members(stack, members), expected)
+    assert select_members(stack, None) is stack
 
 
 def test_member_rows_of_sorted_ints_are_views():
     stack = th.randn(5, 3, 2)
     for members in ([2], [1, 4], [0, 2, 4]):
-        assert member_rows(stack, members).data_ptr() == stack[members[0]].data_ptr()  # no copy
+        assert select_members(stack, members).data_ptr() == stack[members[0]].data_ptr()  # no copy
 
 
 def _is_moment(value, weight) -> bool:

@@ -8,7 +8,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.env_util import make_vec_env
 
 from sb3_omnet import OMNetSAC, OMNetSACPolicy
-from sb3_omnet.common.ensemble_sac import Draws
+from sb3_omnet.common.ensemble_sac import Draws, TrainRecord
 from tests.conftest import Recorder, fill_buffer, reference_q
 
 SMALL = dict(net_arch=[32, 32])
@@ -26,7 +26,7 @@ def test_paper_defaults():
     assert isinstance(model.policy, OMNetSACPolicy)
     assert (model.gradient_steps, model.policy_delay, model.batch_size, model.learning_starts) == (20, 20, 256, 5000)
     assert (model.learning_rate, model.tau, model.gamma, model.ent_coef) == (3e-4, 0.005, 0.99, "auto")
-    assert (model.n_updated_critics, model.n_target_critics, model.actor_q_reduction) == (1, 2, "mean")
+    assert (model.n_updated_members, model.n_target_members, model.actor_q_reduction) == (1, 2, "mean")
     assert model.critic.n_members == 5 and model.actor.n_subnets == 5
     for net in (model.critic.q_net, model.actor.mlp):
         assert net.norms is not None and [layer.out_features for layer in net.linears][:2] == [256, 256]
@@ -131,7 +131,8 @@ def test_td_target_matches_the_paper_formula():
     losses = Recorder(model, "_log_train")
     th.manual_seed(seed)
     model.train(1, 16)
-    th.testing.assert_close(losses.calls[0][0][0][0], expected)
+    (record,), _ = losses.calls[0]
+    th.testing.assert_close(record.critic_losses[0], expected)
 
 
 def test_actor_loss_averages_all_subnets_without_critic_gradient():
@@ -140,7 +141,9 @@ def test_actor_loss_averages_all_subnets_without_critic_gradient():
     obs = th.as_tensor(model.replay_buffer.observations[:64, 0])
     model.critic.optimizer.zero_grad(set_to_none=True)
     th.manual_seed(7)
-    stats = model._actor_update(obs, th.tensor([3]), th.tensor(0.1))
+    record = TrainRecord()
+    model._actor_update(obs, [3], 0, record)
+    (stats,) = record.actor_stats
     th.manual_seed(7)
     with th.no_grad():
         actions, log_prob = model.actor.action_log_prob(obs, th.tensor([3]))
@@ -180,7 +183,7 @@ class SubnetTrace(BaseCallback):
 
     def _on_step(self):
         # called after the SubnetEpisodeCallback: a done env already holds its next episode's subnet
-        self.subnets.append(self.model.actor.subnet.clone().numpy())
+        self.subnets.append(self.model.actor.acting.rollout.clone().numpy())
         self.dones.append(self.locals["dones"].copy())
         return True
 
@@ -214,14 +217,14 @@ def test_one_subnet_per_episode_per_env(random_length_env, learning_starts):
     if learning_starts == 0:  # the rollout forward passes really used the per-env subnets
         rollout_members = [args[1] for args, _ in used.calls if args[1] is not None and len(args[1]) == 2]
         assert len(rollout_members) == 150  # 300 steps over 2 envs: one forward pass per vector step
-    assert model.rollout_episode_counts.sum() == sum(len(_episodes(trace, e)) for e in range(2))
+    assert model.actor.acting.episode_counts.sum() == sum(len(_episodes(trace, e)) for e in range(2))
 
 
 def test_rollout_action_comes_from_the_env_subnet():
     model = small_model()
     obs = th.randn(1, 3)
-    model.actor.subnet = th.tensor([2])
-    with model.actor.rollout():
+    model.actor.acting.rollout = th.tensor([2])
+    with model.actor.acting.rollouts():
         action = model.actor(obs, deterministic=True)
     mean, _ = model.actor.dist_params(obs, th.tensor([2]))
     th.testing.assert_close(action, th.tanh(mean[0]))
@@ -242,24 +245,23 @@ def test_deterministic_predict_modes():
     per_subnet = th.tanh(mean).detach().numpy() * 2.0  # Pendulum actions are in [-2, 2]
     action, _ = model.predict(obs, deterministic=True)  # default: mean over subnets
     np.testing.assert_allclose(action, per_subnet.mean(axis=0), rtol=1e-5, atol=1e-6)
-    model.actor.eval_subnets = "current"
-    model.actor.subnet = th.tensor([4])
+    model.actor.acting.eval_subnets = "current"
+    model.actor.acting.rollout = th.tensor([4])
     action, _ = model.predict(obs, deterministic=True)
     np.testing.assert_allclose(action, per_subnet[4], rtol=1e-5, atol=1e-6)
-    model.actor.eval_subnets = "per_episode"
+    model.actor.acting.eval_subnets = "per_episode"
     first, _ = model.predict(obs, episode_start=np.ones(4, bool), deterministic=True)
     same, _ = model.predict(obs, episode_start=np.zeros(4, bool), deterministic=True)
     np.testing.assert_allclose(first, same)
-    chosen = model.actor._eval_subnet.numpy()
+    chosen = model.actor.acting.subnets(4, deterministic=True).numpy()
     np.testing.assert_allclose(first, per_subnet[chosen, np.arange(4)], rtol=1e-5, atol=1e-6)
 
 
 def test_dense_actor_variant():
     model = small_model(policy_kwargs=dict(subnet_actor=False), learning_starts=50)
-    assert not model.actor.has_subnets and model.actor.subnet is None and model.actor.mlp.masked_weights() == []
+    assert not model.actor.has_subnets and model.actor.acting is None and model.actor.mlp.masked_weights() == []
     assert model.critic.n_members == 5
-    model.learn(100)
-    assert model.rollout_episode_counts.sum() == 0
+    model.learn(100)  # no acting subnets to choose: rollouts and predict use the one dense actor
 
 
 def test_infinite_subnets_resample_masks():
@@ -270,7 +272,7 @@ def test_infinite_subnets_resample_masks():
     assert not th.equal(before, masks.masks)
     target = model.critic_target.q_net.masked_weights()[1][1]
     assert th.equal(target.masks, masks.masks)
-    assert model.actor.subnet is None
+    assert model.actor.acting is None
 
 
 def test_save_load_round_trip(tmp_path):
@@ -359,7 +361,7 @@ def test_bad_spaces_raise_value_error():
 @pytest.mark.parametrize(
     "kwargs,match",
     [
-        (dict(n_target_subnets=6), "n_target_subnets=6 is not allowed with n_subnets=5"),
+        (dict(n_target_subnets=6), "n_target_subnets=6 is not allowed: the critic has 5 subnets"),
         (dict(n_target_subnets=0), "n_target_subnets=0"),
         (dict(gradient_steps=0), "gradient_steps=0"),
         (dict(policy_delay=0), "policy_delay=0"),

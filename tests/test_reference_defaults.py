@@ -108,9 +108,9 @@ def test_actor_update_order(order):
     seen = []  # per actor update: its observations and the critic's first weight as the actor saw it
     original = model._actor_update
 
-    def record(obs, subnet, ent_coef, step=0):
+    def record(obs, subnet, step, train_record):
         seen.append((obs.clone(), model.critic.q_net.linears[0].weight.detach().clone()))
-        return original(obs, subnet, ent_coef, step)
+        return original(obs, subnet, step, train_record)
 
     model._actor_update = record
     steps = []  # the critic's minibatch and weight after each critic step
@@ -158,7 +158,7 @@ def test_n_updated_subnets():
     updated = [args[2] for args, _ in calls.calls]
     assert all(len(u) == 3 and len(set(u)) == 3 for u in updated)
     assert model.critic_update_counts.sum().item() == 60
-    with pytest.raises(ValueError, match="n_updated_subnets=6 is not allowed with n_subnets=5"):
+    with pytest.raises(ValueError, match="n_updated_subnets=6 is not allowed: the critic has 5 subnets"):
         small(OMNetSAC, n_updated_subnets=6)
     with pytest.raises(ValueError, match="n_updated_subnets=0 is not allowed"):
         small(OMNetSAC, n_updated_subnets=0)

@@ -22,7 +22,7 @@ from stable_baselines3.common.envs import BitFlippingEnv, FakeImageEnv, SimpleMu
 from stable_baselines3.common.evaluation import evaluate_policy
 
 from sb3_omnet import ALGORITHMS, SAC20, OMNetSAC
-from sb3_omnet.common.ensemble_sac import EnsembleSAC
+from sb3_omnet.common.ensemble_sac import EnsembleSAC, TrainRecord
 from sb3_omnet.common.layers import MaskedLinear
 from sb3_omnet.common.policies import EnsembleActor, EnsembleCritic
 
@@ -166,7 +166,7 @@ def test_optimizers_never_see_the_masks():
     }
     masks = _masks(model)
     assert len(masks) == 9 and not any(id(m) in optimised for m in masks)
-    assert not any(id(m) in {id(p) for p in model._target_params + model._source_params} for m in masks)  # nor Polyak
+    assert not any(id(m) in {id(p) for p in model._target_params + model._critic_params} for m in masks)  # nor Polyak
     before = [m.clone() for m in masks]
     model.learn(60)
     for old, now in zip(before, masks):
@@ -237,7 +237,7 @@ def test_critic_features_extractor_gets_no_gradient_from_the_actor_loss():
     model.learn(40)
     obs = th.as_tensor(model.replay_buffer.observations[:8, 0])
     model.critic.zero_grad(set_to_none=True)
-    model._actor_update(obs, None, model._ent_coef())
+    model._actor_update(obs, None, 0, TrainRecord())
     assert all(p.grad is None for p in model.critic.parameters())
     assert any(p.grad is not None for p in model.actor.features_extractor.parameters())
 

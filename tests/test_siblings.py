@@ -52,7 +52,7 @@ def test_every_algorithm_of_the_paper_is_exported():
 def test_defaults(cls, n_critics, n_target, reduction):
     model = cls("MlpPolicy", "Pendulum-v1")
     assert model.critic.n_members == n_critics
-    assert (model.n_target_critics, model.actor_q_reduction) == (n_target, reduction)
+    assert (model.n_target_members, model.actor_q_reduction) == (n_target, reduction)
     assert (model.gradient_steps, model.policy_delay, model.batch_size, model.learning_starts) == (20, 20, 256, 5000)
 
 

@@ -1,7 +1,6 @@
 """Callbacks of the subnet actor: OMNet draws one actor subnet per rollout episode (Section 3.3)."""
 
 import numpy as np
-import torch as th
 from stable_baselines3.common.callbacks import BaseCallback, ConvertCallback
 from stable_baselines3.common.type_aliases import MaybeCallback
 
@@ -25,19 +24,14 @@ class SubnetEpisodeCallback(BaseCallback):
     """
 
     def _on_step(self) -> bool:
-        actor = self.model.actor  # type: ignore[attr-defined]
+        acting = self.model.actor.acting  # type: ignore[attr-defined]
         dones = np.flatnonzero(self.locals["dones"])
-        if len(dones) == 0 or actor.subnet is None:
+        if len(dones) == 0 or acting is None:
             return True
-        envs = th.as_tensor(dones, device=actor.subnet.device)
-        finished = actor.subnet[envs].tolist()  # one small host copy per finished episode
-        counts = self.model.rollout_episode_counts  # type: ignore[attr-defined]
-        for env, subnet in zip(dones, finished):
-            counts[subnet] += 1
+        for env, subnet in zip(dones, acting.end_episodes(dones)):
             episode = self.locals["infos"][env].get("episode")
             if episode is not None:
                 self.logger.record_mean(f"subnets/ep_rew_mean_{subnet}", float(episode["r"]))
-        for subnet, count in enumerate(counts):
-            self.logger.record(f"subnets/rollout_episodes_{subnet}", int(count))
-        actor.subnet[envs] = actor.draw_subnets(len(dones))
+        for subnet, count in enumerate(acting.episode_counts.tolist()):
+            self.logger.record(f"subnets/rollout_episodes_{subnet}", count)
         return True

@@ -8,8 +8,8 @@ fresh minibatch). The critic is an ensemble evaluated in batched passes;
 the algorithms differ only in how that ensemble is built (separate weights, dropout, or masked views of
 ONE network) and in three rules applied to it at every gradient step:
 
-- ``n_updated_critics``: how many random members receive the TD loss (all for SAC/REDQ, one for OMNet);
-- ``n_target_critics``: the TD target is the min over a random subset of that many distinct members;
+- ``n_updated_members``: how many random members receive the TD loss (all for SAC/REDQ, one for OMNet);
+- ``n_target_members``: the TD target is the min over a random subset of that many distinct members;
 - ``actor_q_reduction``: the actor maximises the mean (or the min) of ALL members' Q.
 
 The whole update step reads top to bottom in :meth:`EnsembleSAC.train`.
@@ -20,6 +20,8 @@ import pathlib
 import pickle
 import time
 import zipfile
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from typing import Any, ClassVar, Literal, NamedTuple
 
 import gymnasium as gym
@@ -39,7 +41,7 @@ from sb3_omnet.common.callbacks import callback_list
 from sb3_omnet.common.checkpoints import CheckpointError, atomic_write, check_model_file
 from sb3_omnet.common.diagnostics import action_gradient_stats, policy_stats
 from sb3_omnet.common.observations import map_observations
-from sb3_omnet.common.optim import polyak_update_, subnet_step
+from sb3_omnet.common.optim import fused_polyak_update, subnet_step
 from sb3_omnet.common.policies import (
     EnsembleActor,
     EnsembleCnnPolicy,
@@ -48,11 +50,26 @@ from sb3_omnet.common.policies import (
     EnsembleSACPolicy,
     check_observation_space,
 )
+from sb3_omnet.common.profiling import (
+    ACTOR_STEP,
+    ACTOR_UPDATE,
+    CRITIC_BACKWARD,
+    CRITIC_LOSS,
+    CRITIC_STEP,
+    LOGGING,
+    NEXT_ACTIONS,
+    POLYAK,
+    REPLAY_SAMPLING,
+    TD_TARGET,
+    phase,
+)
 from sb3_omnet.common.rng import restart_episodes, restore_rng_states
 from sb3_omnet.common.tensorboard import TensorBoardLayoutCallback
 from sb3_omnet.common.validation import check, check_int, is_int
 
 ActorQReduction = Literal["mean", "min"]
+#: attributes of models saved by sb3-omnet 0.1.0 before the vocabulary of docs/core.md, and their names now
+RENAMED_ATTRIBUTES = {"n_updated_critics": "n_updated_members", "n_target_critics": "n_target_members"}
 ActorUpdate = Literal["with_critic", "after_critic"]
 
 
@@ -71,16 +88,89 @@ class Batches(NamedTuple):
     actor_observations: PyTorchObs | None = None  # (actor updates, batch, ...): fresh minibatches for the actor
 
 
+class StepDraws(NamedTuple):
+    """The members one gradient step uses, as host ints (``None``: every member / the dense actor)."""
+
+    updated: list[int] | None  # critic members trained
+    target: list[int] | None  # members whose min is the TD target
+    actor: list[int] | None  # actor subnet trained by the actor loss (at an actor update)
+
+
 class Draws(NamedTuple):
     """
-    Random member indices for every gradient step of one env step (``None``: all members / dense actor), as
-    host (CPU) tensors: the step passes them on as ints, so selecting members costs no kernel and no sync.
+    Random member indices for every gradient step of one env step (``None``: every member / dense actor), as
+    host (CPU) tensors of shape ``(G, k)``: the step passes them on as ints, so selecting members costs no kernel
+    and no sync.
     """
 
-    updated: th.Tensor | None  # (G, n_updated_critics): critic members trained
-    target: th.Tensor | None  # (G, n_target_critics): members whose min is the TD target
+    updated: th.Tensor | None  # (G, n_updated_members): critic members trained
+    target: th.Tensor | None  # (G, n_target_members): members whose min is the TD target
     next_action: th.Tensor | None  # (G, 1): actor subnet that gives a' in the TD target
     actor: th.Tensor | None  # (G, 1): actor subnet trained by the actor loss
+
+    def steps(self, gradient_steps: int) -> list[StepDraws]:
+        """:return: the draws of each of the ``gradient_steps`` steps, as lists of ints"""
+        columns = [[None] * gradient_steps if t is None else t.tolist() for t in (self.updated, self.target, self.actor)]
+        return [StepDraws(*row) for row in zip(*columns)]
+
+
+@dataclass
+class TrainRecord:
+    """What one ``train`` call did, for its logs and update counters (losses and statistics as 0-dim tensors)."""
+
+    critic_steps: list[int] = field(default_factory=list)  # the gradient steps that ran (not skipped as non-finite)
+    critic_losses: list[th.Tensor] = field(default_factory=list)
+    actor_steps: list[int] = field(default_factory=list)  # the gradient steps with an actor update
+    actor_stats: list[dict[str, th.Tensor]] = field(default_factory=list)  # per actor update: logger key -> value
+
+
+class NextActions:
+    """
+    ``a' ~ pi(.|s')`` and ``alpha log pi(a'|s')`` for the TD target of each gradient step of one env step.
+
+    The actor and the entropy coefficient stay the same from one actor update to the next, so the steps up to and
+    including the next actor update get theirs from ONE batched actor pass, run when the first of them asks (with
+    infinitely many subnets the masks change every step: one pass per step).
+
+    :param actor: the actor (its subnet ``subnets[s]`` samples step s's a')
+    :param ent_coef: the current entropy coefficient, read when a pass runs
+    :param next_observations: every step's s', shape ``(G, B, ...)``
+    :param subnets: the actor subnet of each step's a', shape ``(G, 1)``; ``None`` for a dense actor
+    :param actor_update_due: for each step, whether it ends with an actor update
+    :param per_step: one pass per step (the masks change every step)
+    """
+
+    def __init__(
+        self,
+        actor: EnsembleActor,
+        ent_coef: Callable[[], th.Tensor],
+        next_observations: PyTorchObs,
+        subnets: th.Tensor | None,
+        actor_update_due: list[bool],
+        per_step: bool,
+    ) -> None:
+        self.actor, self.ent_coef, self.next_observations = actor, ent_coef, next_observations
+        self.subnets, self.actor_update_due, self.per_step = subnets, actor_update_due, per_step
+        self._start = self._end = 0
+        self._actions, self._entropy = th.empty(0), th.empty(0)
+
+    def _segment_end(self, start: int) -> int:
+        """The end (exclusive) of the steps from ``start`` that see the same actor: up to and including its next update."""
+        if self.per_step:
+            return start + 1
+        due = self.actor_update_due
+        return next((s + 1 for s in range(start, len(due)) if due[s]), len(due))
+
+    def at(self, step: int) -> tuple[th.Tensor, th.Tensor]:
+        """:return: step ``step``'s a' ``(B, action_dim)`` and ``alpha log pi(a'|s')`` ``(B, 1)`` (steps asked in order)"""
+        if step >= self._end:
+            self._start, self._end = step, self._segment_end(step)
+            subnets = None if self.subnets is None else self.subnets[self._start : self._end, 0].tolist()
+            with phase(NEXT_ACTIONS):
+                next_obs = _at(self.next_observations, slice(self._start, self._end))
+                self._actions, log_probs = self.actor.action_log_prob_steps(next_obs, subnets)
+                self._entropy = self.ent_coef() * log_probs.unsqueeze(-1)
+        return self._actions[step - self._start], self._entropy[step - self._start]
 
 
 def _distinct_indices(rows: int, n: int, k: int) -> th.Tensor:
@@ -91,15 +181,6 @@ def _distinct_indices(rows: int, n: int, k: int) -> th.Tensor:
     if k == 1:
         return th.randint(n, (rows, 1))
     return th.rand(rows, n).argsort(dim=1)[:, :k].sort(dim=1).values
-
-
-def _segment_end(actor_update_due: list[bool], start: int) -> int:
-    """The end (exclusive) of the steps from ``start`` that see the same actor: up to and including its next update."""
-    return next((s + 1 for s in range(start, len(actor_update_due)) if actor_update_due[s]), len(actor_update_due))
-
-
-def _per_step(rows: th.Tensor | None, gradient_steps: int) -> list[list[int]] | list[None]:
-    return [None] * gradient_steps if rows is None else rows.tolist()
 
 
 def _at(obs: PyTorchObs, index: int | slice) -> PyTorchObs:
@@ -122,8 +203,8 @@ class EnsembleSAC(SAC):
     :param train_freq: update the model every ``train_freq`` env steps (SB3 semantics)
     :param gradient_steps: critic updates per ``train_freq`` (the replay ratio; -1: one per env step collected)
     :param policy_delay: one actor and entropy-coefficient update per ``policy_delay`` critic updates
-    :param n_updated_critics: members trained by each critic update (``None``: all)
-    :param n_target_critics: the TD target is the min over this many distinct random members (``None``: all)
+    :param n_updated_members: members trained by each critic update (``None``: all)
+    :param n_target_members: the TD target is the min over this many distinct random members (``None``: all)
     :param actor_q_reduction: how the actor loss combines the Q of ALL members: ``"mean"`` or ``"min"``
     :param actor_update: ``"with_critic"`` (REDQ's reference code): the actor and entropy update uses the minibatch of
         the critic update it follows and sees the critic before that update's step; ``"after_critic"`` (DroQ's
@@ -166,7 +247,9 @@ class EnsembleSAC(SAC):
         "MultiInputPolicy": EnsembleMultiInputPolicy,
     }
     #: the number of critic members an algorithm is defined with (1 for the single-critic variants)
-    required_n_critics: ClassVar[int | None] = None
+    required_n_members: ClassVar[int | None] = None
+    #: the names under which a subclass's constructor takes the core's arguments (OMNet: ``n_target_subnets``), for errors
+    argument_names: ClassVar[dict[str, str]] = {}
     policy: EnsembleSACPolicy
     actor: EnsembleActor  # type: ignore[assignment]
     critic: EnsembleCritic  # type: ignore[assignment]
@@ -185,8 +268,8 @@ class EnsembleSAC(SAC):
         train_freq: int | tuple[int, str] = 1,
         gradient_steps: int = 20,
         policy_delay: int = 20,
-        n_updated_critics: int | None = None,
-        n_target_critics: int | None = 2,
+        n_updated_members: int | None = None,
+        n_target_members: int | None = 2,
         actor_q_reduction: ActorQReduction = "mean",
         actor_update: ActorUpdate = "with_critic",
         diagnostics_interval: int = 10,
@@ -251,8 +334,8 @@ class EnsembleSAC(SAC):
         self.target_update_interval = target_update_interval
         self.ent_coef_optimizer: th.optim.Adam | None = None
         self.policy_delay = policy_delay
-        self.n_updated_critics = n_updated_critics
-        self.n_target_critics = n_target_critics
+        self.n_updated_members = n_updated_members
+        self.n_target_members = n_target_members
         self.actor_q_reduction = actor_q_reduction
         self.actor_update = actor_update
         self.diagnostics_interval = diagnostics_interval
@@ -266,6 +349,9 @@ class EnsembleSAC(SAC):
             self._setup_model()
 
     def _setup_model(self) -> None:
+        for old, new in RENAMED_ATTRIBUTES.items():  # a model saved before the renaming, being loaded
+            if old in self.__dict__:
+                setattr(self, new, self.__dict__.pop(old))
         check_spaces(type(self).__name__, self.observation_space, self.action_space)
         if not (isinstance(self.policy_class, type) and issubclass(self.policy_class, EnsembleSACPolicy)):
             raise ValueError(
@@ -274,17 +360,19 @@ class EnsembleSAC(SAC):
             )
         super()._setup_model()
         n_members = self.critic.n_members
-        if self.required_n_critics is not None and n_members != self.required_n_critics:
+        if self.required_n_members is not None and n_members != self.required_n_members:
             raise ValueError(
                 f"n_critics={n_members} is not allowed: "
-                f"{type(self).__name__} is defined with {self.required_n_critics} critic(s)"
+                f"{type(self).__name__} is defined with {self.required_n_members} critic(s)"
             )
-        for name in ("n_updated_critics", "n_target_critics"):
-            value = getattr(self, name)
-            check(value is None or value <= n_members, name, value, f"the critic ensemble has {n_members} member(s)")
+        members = "subnets" if self.critic.q_net.masked else "critics"
+        for name in ("n_updated_members", "n_target_members"):
+            value, public = getattr(self, name), self.argument_names.get(name, name)
+            allowed = f"the critic has {n_members} {members} (use <= {n_members})"
+            check(value is None or value <= n_members, public, value, allowed)
         # parameter lists for the fused Polyak update (masks are buffers: identical in both, never averaged)
         self._target_params: list[th.Tensor] = list(self.critic_target.parameters())
-        self._source_params: list[th.Tensor] = list(self.critic.parameters())
+        self._critic_params: list[th.Tensor] = list(self.critic.parameters())
         self.critic_update_counts = th.zeros(n_members, dtype=th.long, device=self.device)
         self.skipped_updates = 0
         self.actor_update_counts = th.zeros(self.actor.n_subnets, dtype=th.long, device=self.device)
@@ -303,7 +391,7 @@ class EnsembleSAC(SAC):
         """SB3's ``load``, with a :class:`~sb3_omnet.common.checkpoints.CheckpointError` naming the file and the
         problem for a truncated, corrupt or foreign file, instead of a zip or pickle traceback."""
         if isinstance(path, (str, pathlib.Path)):
-            check_model_file(path, required_keys=("policy_delay", "n_target_critics"))
+            check_model_file(path, required_keys=("policy_delay",))
         try:
             return super().load(path, env, device, custom_objects, print_system_info, force_reset, **kwargs)
         except (zipfile.BadZipFile, EOFError, pickle.UnpicklingError, RuntimeError, KeyError) as error:
@@ -326,7 +414,7 @@ class EnsembleSAC(SAC):
         return super()._init_callback(callbacks, progress_bar)
 
     def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "_target_params", "_source_params"]
+        return [*super()._excluded_save_params(), "_target_params", "_critic_params"]
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         state_dicts, variables = super()._get_torch_save_params()
@@ -373,8 +461,8 @@ class EnsembleSAC(SAC):
         if self.actor.has_subnets:
             actor_subnets = th.randint(self.actor.n_subnets, (2, gradient_steps, 1))
         return Draws(
-            subset(self.n_updated_critics),
-            subset(self.n_target_critics),
+            subset(self.n_updated_members),
+            subset(self.n_target_members),
             None if actor_subnets is None else actor_subnets[0],
             None if actor_subnets is None else actor_subnets[1],
         )
@@ -391,89 +479,87 @@ class EnsembleSAC(SAC):
         else:
             optimizer.step()
 
+    def _skip_nonfinite(self, loss: th.Tensor) -> bool:
+        """``on_nonfinite="skip"``: whether to drop a gradient step whose loss is not finite (one device sync per step)."""
+        if self.on_nonfinite != "skip" or bool(th.isfinite(loss)):
+            return False
+        self.skipped_updates += 1
+        return True
+
     def train(self, gradient_steps: int, batch_size: int = 64) -> None:
         started = time.perf_counter()
         self.policy.set_training_mode(True)
-        optimizers: list[th.optim.Optimizer] = [self.actor.optimizer, self.critic.optimizer]
-        if self.ent_coef_optimizer is not None:
-            optimizers.append(self.ent_coef_optimizer)
-        self._update_learning_rate(optimizers)
-
+        self._update_learning_rate(self._optimizers())
         actor_update_due = [(self._n_updates + step + 1) % self.policy_delay == 0 for step in range(gradient_steps)]
-        after_critic = self.actor_update == "after_critic"
-        batches = self._sample_batches(gradient_steps, batch_size, sum(actor_update_due) if after_critic else 0)
+        after_critic = self.actor_update == "after_critic"  # DroQ's order, else REDQ's
+        with phase(REPLAY_SAMPLING):
+            batches = self._sample_batches(gradient_steps, batch_size, sum(actor_update_due) if after_critic else 0)
         draws = self._draw_members(gradient_steps)
-        updated_rows, target_rows, actor_rows = (
-            _per_step(rows, gradient_steps) for rows in (draws.updated, draws.target, draws.actor)
+        infinite = self._has_infinite_masks()
+        next_actions = NextActions(
+            self.actor, self._ent_coef, batches.next_observations, draws.next_action, actor_update_due, per_step=infinite
         )
-        infinite = any(m.infinite for _, m in self.critic.q_net.masked_weights() + self.actor.mlp.masked_weights())
-        critic_losses: list[th.Tensor] = []
-        actor_stats: list[dict[str, th.Tensor]] = []  # per actor update: logger key -> 0-dim tensor
-        critic_steps: list[int] = []  # the steps that ran, and those with an actor update (host-side ints)
-        actor_steps: list[int] = []
-        # dones exclude time-limit truncations (SB3's buffer), so truncation keeps the bootstrap
-        bootstrap = (1 - batches.dones) * batches.discounts  # (G, B, 1): every step's gamma (1 - done) at once
-        segment_start, next_actions, next_entropy, ent_coef = 0, th.empty(0), th.empty(0), th.empty(0)  # set at step 0
+        # gamma (1 - done) of every step at once; SB3's dones exclude time-limit truncations, which keep the bootstrap
+        bootstrap = (1 - batches.dones) * batches.discounts
+        record = TrainRecord()
 
-        for step in range(gradient_steps):
+        for step, draw in enumerate(draws.steps(gradient_steps)):
             if infinite:
                 self._resample_infinite_masks()
             obs, actions = _at(batches.observations, step), batches.actions[step]
 
-            # TD target: a' from one actor subnet, min over a random subset of target members
+            # TD target: y = r + gamma (1 - done) (min_{j in draw.target} Q'_j(s', a') - alpha log pi(a'|s'))
             with th.no_grad():
-                if step == 0 or actor_update_due[step - 1] or infinite:
-                    # actor and entropy coefficient stay the same for every step up to the actor's next update:
-                    # sample a' (and alpha log pi(a'|s')) for all of them at once
-                    end = step + 1 if infinite else _segment_end(actor_update_due, step)
-                    subnets = None if draws.next_action is None else draws.next_action[step:end, 0].tolist()
-                    segment_start, ent_coef = step, self._ent_coef()
-                    next_actions, next_log_probs = self.actor.action_log_prob_steps(
-                        _at(batches.next_observations, slice(step, end)), subnets
-                    )
-                    next_entropy = ent_coef * next_log_probs.unsqueeze(-1)
-                at = step - segment_start
-                next_obs = _at(batches.next_observations, step)
-                next_q = self.critic_target.all_q_values(next_obs, next_actions[at], target_rows[step])
-                target_q = th.addcmul(batches.rewards[step], bootstrap[step], next_q.min(dim=0).values - next_entropy[at])
+                next_action, next_entropy = next_actions.at(step)
+                with phase(TD_TARGET):
+                    next_q = self.critic_target.all_q_values(_at(batches.next_observations, step), next_action, draw.target)
+                    target_q = th.addcmul(batches.rewards[step], bootstrap[step], next_q.min(dim=0).values - next_entropy)
 
-            # critic loss: sum over the trained members of their MSE (REDQ's loss; one member for OMNet)
-            updated = updated_rows[step]
-            current_q = self.critic.all_q_values(obs, actions, updated)
-            critic_loss = (current_q - target_q).pow(2).mean(dim=(1, 2)).sum()
-            if self.on_nonfinite == "skip" and not bool(th.isfinite(critic_loss)):  # opt-in: one sync per step
-                self.skipped_updates += 1
+            # critic loss: the sum over the trained members of their MSE (REDQ's loss; OMNet trains one subnet)
+            with phase(CRITIC_LOSS):
+                current_q = self.critic.all_q_values(obs, actions, draw.updated)
+                critic_loss = (current_q - target_q).pow(2).mean(dim=(1, 2)).sum()
+            if self._skip_nonfinite(critic_loss):
                 continue
-            self.critic.optimizer.zero_grad(set_to_none=True)
-            critic_loss.backward()
-            critic_losses.append(critic_loss.detach())
-            critic_steps.append(step)
+            with phase(CRITIC_BACKWARD):
+                self.critic.optimizer.zero_grad(set_to_none=True)
+                critic_loss.backward()
+            record.critic_steps.append(step)
+            record.critic_losses.append(critic_loss.detach())
 
-            # REDQ: actor + entropy update on this minibatch, with the critic as it was before its step, so the
-            # actor's backward runs between the critic's backward and the critic's optimizer step
-            actor_step, subnet = actor_update_due[step], actor_rows[step]
-            if actor_step and not after_critic:
-                actor_stats.append(self._actor_update(obs, subnet, ent_coef, step))
-                actor_steps.append(step)
-
-            self._optimizer_step(self.critic.optimizer, self.critic.q_net, updated)
-            if actor_step and not after_critic:
-                self._optimizer_step(self.actor.optimizer, self.actor.mlp, subnet)
+            # REDQ's order: the actor learns from the critic as it was BEFORE this step's update, on this minibatch,
+            # so its backward runs between the critic's backward and the critic's optimizer step
+            if actor_update_due[step] and not after_critic:
+                self._actor_update(obs, draw.actor, step, record)
+            with phase(CRITIC_STEP):
+                self._optimizer_step(self.critic.optimizer, self.critic.q_net, draw.updated)
+            if actor_update_due[step] and not after_critic:
+                with phase(ACTOR_STEP):
+                    self._optimizer_step(self.actor.optimizer, self.actor.mlp, draw.actor)
             if (self._n_updates + step + 1) % self.target_update_interval == 0:
-                polyak_update_(self._target_params, self._source_params, self.tau)
+                with phase(POLYAK):
+                    fused_polyak_update(self._critic_params, self._target_params, self.tau)
 
-            # DroQ: actor + entropy update after the critic's step, on a minibatch of its own
-            if actor_step and after_critic:
+            # DroQ's order: the actor learns after the critic's step and the Polyak update, on a minibatch of its own
+            if actor_update_due[step] and after_critic:
                 assert batches.actor_observations is not None
-                actor_obs = _at(batches.actor_observations, sum(actor_update_due[:step]))
-                actor_stats.append(self._actor_update(actor_obs, subnet, ent_coef, step))
-                actor_steps.append(step)
-                self._optimizer_step(self.actor.optimizer, self.actor.mlp, subnet)
+                self._actor_update(_at(batches.actor_observations, sum(actor_update_due[:step])), draw.actor, step, record)
+                with phase(ACTOR_STEP):
+                    self._optimizer_step(self.actor.optimizer, self.actor.mlp, draw.actor)
 
-        self._count_updates(draws, critic_steps, actor_steps)
+        self._count_updates(draws, record)
         self._n_updates += gradient_steps
-        self._log_train(critic_losses, actor_stats)  # synchronises: the time below includes the device's work
+        with phase(LOGGING):
+            self._log_train(record)  # synchronises: the time below includes the device's work
         self.logger.record_mean("time/grad_steps_per_sec", gradient_steps / (time.perf_counter() - started))
+
+    def _optimizers(self) -> list[th.optim.Optimizer]:
+        optimizers: list[th.optim.Optimizer] = [self.actor.optimizer, self.critic.optimizer]
+        return optimizers if self.ent_coef_optimizer is None else [*optimizers, self.ent_coef_optimizer]
+
+    def _has_infinite_masks(self) -> bool:
+        """Whether actor or critic draws a fresh mask for every forward pass (``n_subnets=None``)."""
+        return any(masks.infinite for _, masks in self.critic.q_net.masked_weights() + self.actor.mlp.masked_weights())
 
     def reset_networks(self) -> None:
         """
@@ -528,75 +614,73 @@ class EnsembleSAC(SAC):
             return th.exp(self.log_ent_coef.detach())
         return self.ent_coef_tensor
 
-    def _actor_update(
-        self, obs: PyTorchObs, subnet: list[int] | None, ent_coef: th.Tensor, step: int = 0
-    ) -> dict[str, th.Tensor]:
+    def _actor_update(self, obs: PyTorchObs, subnet: list[int] | None, step: int, record: TrainRecord) -> None:
         """
-        Actor loss ``mean(alpha log pi(a|s) - reduce_k Q_k(s, a))`` over ALL critic members in one pass,
-        with the critic's parameters detached (no gradient into the critic), then the entropy coefficient.
-        Computes the gradients and steps the entropy coefficient; the caller steps the actor.
+        Actor loss ``mean(alpha log pi(a|s) - reduce_k Q_k(s, a))`` over ALL critic members in one pass, with the
+        critic's parameters detached (no gradient into the critic), then the entropy coefficient's step. Leaves the
+        actor's gradients for the caller's optimizer step; adds the update's statistics to ``record``: the losses,
+        the std of Q across members, the policy's statistics (:func:`~sb3_omnet.common.diagnostics.policy_stats`)
+        and, every ``diagnostics_interval`` actor updates, the members' action-gradient statistics.
 
         :param step: the gradient step within this ``train`` call (decides whether the diagnostics are due)
-        :return: logger key -> 0-dim tensor: the losses, the std of Q across members, the policy's
-            statistics (:func:`~sb3_omnet.common.diagnostics.policy_stats`) and, every ``diagnostics_interval``
-            actor updates, the members' action-gradient statistics
         """
-        actions_pi, log_prob = self.actor.action_log_prob(obs, subnet)
-        q_pi = self.critic.all_q_values(obs, actions_pi, detach=True)
-        q_reduced = q_pi.mean(dim=0) if self.actor_q_reduction == "mean" else q_pi.min(dim=0).values
-        actor_loss = (ent_coef * log_prob.view(-1, 1) - q_reduced).mean()
-        self.actor.optimizer.zero_grad(set_to_none=True)
-        actor_loss.backward()
+        with phase(ACTOR_UPDATE):
+            ent_coef = self._ent_coef()
+            actions_pi, log_prob = self.actor.action_log_prob(obs, subnet)
+            q_pi = self.critic.all_q_values(obs, actions_pi, detach=True)
+            q_reduced = q_pi.mean(dim=0) if self.actor_q_reduction == "mean" else q_pi.min(dim=0).values
+            actor_loss = (ent_coef * log_prob.view(-1, 1) - q_reduced).mean()
+            self.actor.optimizer.zero_grad(set_to_none=True)
+            actor_loss.backward()
 
-        ent_coef_loss = th.zeros((), device=self.device)
-        if self.ent_coef_optimizer is not None and self.log_ent_coef is not None:
-            assert isinstance(self.target_entropy, float)
-            ent_coef_loss = -(self.log_ent_coef * (log_prob.detach() + self.target_entropy)).mean()
-            self.ent_coef_optimizer.zero_grad(set_to_none=True)
-            ent_coef_loss.backward()
-            self.ent_coef_optimizer.step()
-        stats = {"actor_loss": actor_loss.detach(), **policy_stats(log_prob, self.actor.action_dist)}
-        if self.ent_coef_optimizer is not None:
-            stats["ent_coef_loss"] = ent_coef_loss.detach()
-        if q_pi.shape[0] > 1:
-            stats["q_std"] = q_pi.detach().std(dim=0).mean()
-        actor_update_index = (self._n_updates + step + 1) // self.policy_delay - 1
-        if self.diagnostics_interval and actor_update_index % self.diagnostics_interval == 0:
-            stats.update(action_gradient_stats(self.critic, obs, actions_pi, self.actor_q_reduction))
-        return {f"train/{key}": value for key, value in stats.items()}
+            stats = {"actor_loss": actor_loss.detach(), **policy_stats(log_prob, self.actor.action_dist)}
+            if self.ent_coef_optimizer is not None and self.log_ent_coef is not None:
+                assert isinstance(self.target_entropy, float)
+                ent_coef_loss = -(self.log_ent_coef * (log_prob.detach() + self.target_entropy)).mean()
+                self.ent_coef_optimizer.zero_grad(set_to_none=True)
+                ent_coef_loss.backward()
+                self.ent_coef_optimizer.step()
+                stats["ent_coef_loss"] = ent_coef_loss.detach()
+            if q_pi.shape[0] > 1:
+                stats["q_std"] = q_pi.detach().std(dim=0).mean()
+            actor_update_index = (self._n_updates + step + 1) // self.policy_delay - 1
+            if self.diagnostics_interval and actor_update_index % self.diagnostics_interval == 0:
+                stats.update(action_gradient_stats(self.critic, obs, actions_pi, self.actor_q_reduction))
+        record.actor_steps.append(step)
+        record.actor_stats.append({f"train/{key}": value for key, value in stats.items()})
 
-    def _count_updates(self, draws: Draws, critic_steps: list[int], actor_steps: list[int]) -> None:
+    def _count_updates(self, draws: Draws, record: TrainRecord) -> None:
         """Add this env step's trained members to the update counters (steps skipped as non-finite excluded)."""
-        for counts, rows, steps in (
-            (self.critic_update_counts, draws.updated, critic_steps),
-            (self.actor_update_counts, draws.actor, actor_steps),
+        for counts, members, steps in (
+            (self.critic_update_counts, draws.updated, record.critic_steps),
+            (self.actor_update_counts, draws.actor, record.actor_steps),
         ):
             if not steps:
                 continue
-            if rows is None:
+            if members is None:
                 counts += len(steps)
                 continue
-            if len(steps) < rows.shape[0]:
-                rows = rows[th.as_tensor(steps)]
-            counts += th.bincount(rows.flatten(), minlength=len(counts)).to(counts.device)
+            if len(steps) < members.shape[0]:
+                members = members[th.as_tensor(steps)]
+            counts += th.bincount(members.flatten(), minlength=len(counts)).to(counts.device)
 
-    def _log_train(self, critic_losses: list[th.Tensor], actor_stats: list[dict[str, th.Tensor]]) -> None:
+    def _log_train(self, record: TrainRecord) -> None:
         """
         Log the env step's statistics with ONE device-to-host copy, and stop on a non-finite loss. Each actor
         statistic is the mean over the actor updates that computed it.
         """
         nan = th.full((), float("nan"), device=self.device)
         scalars = {
-            "train/critic_loss": th.stack(critic_losses).mean() if critic_losses else nan,
+            "train/critic_loss": th.stack(record.critic_losses).mean() if record.critic_losses else nan,
             "train/ent_coef": self._ent_coef().view(()).float(),
         }
-        for key in dict.fromkeys(key for stats in actor_stats for key in stats):
-            scalars[key] = th.stack([stats[key] for stats in actor_stats if key in stats]).mean()
-        n_critic = self.critic.n_members
+        for key in dict.fromkeys(key for stats in record.actor_stats for key in stats):
+            scalars[key] = th.stack([stats[key] for stats in record.actor_stats if key in stats]).mean()
         parts = [th.stack(list(scalars.values())), self.critic_update_counts.float(), self.actor_update_counts.float()]
         values = th.cat(parts).cpu().tolist()
         logged = dict(zip(scalars, values))
-        critic_counts, actor_counts = values[len(scalars) : len(scalars) + n_critic], values[len(scalars) + n_critic :]
+        counts = values[len(scalars) :]
+        critic_counts, actor_counts = counts[: self.critic.n_members], counts[self.critic.n_members :]
         if self.on_nonfinite == "raise":
             checked = {"critic_loss": "critic loss", "ent_coef": "entropy coefficient", "actor_loss": "actor loss"}
             for key, quantity in checked.items():
@@ -610,9 +694,10 @@ class EnsembleSAC(SAC):
             self.logger.record(key, value)
         if isinstance(self.target_entropy, float) and self.ent_coef_optimizer is not None:
             self.logger.record("train/target_entropy", self.target_entropy)
-        if self.n_updated_critics is not None and self.n_updated_critics < n_critic:
+        if self.n_updated_members is not None and self.n_updated_members < self.critic.n_members:
+            group = "subnets" if self.critic.q_net.masked else "members"  # OMNet's subnets, or separate critics
             for k, count in enumerate(critic_counts):
-                self.logger.record(f"subnets/critic_updates_{k}", count)
+                self.logger.record(f"{group}/critic_updates_{k}", count)
         if self.actor.has_subnets:
             for k, count in enumerate(actor_counts):
                 self.logger.record(f"subnets/actor_updates_{k}", count)
@@ -645,7 +730,7 @@ def check_algorithm_args(args: dict[str, Any]) -> None:
     check(is_int(gs) and (gs >= 1 or gs == -1), "gradient_steps", gs, "use an int >= 1, or -1 (one per env step collected)")
     check(_is_number(args["tau"]) and 0 < args["tau"] <= 1, "tau", args["tau"], "use a number with 0 < tau <= 1")
     check(_is_number(args["gamma"]) and 0 <= args["gamma"] <= 1, "gamma", args["gamma"], "use a number with 0 <= gamma <= 1")
-    for name in ("n_updated_critics", "n_target_critics"):
+    for name in ("n_updated_members", "n_target_members"):
         value = args[name]
         check(value is None or (is_int(value) and value >= 1), name, value, "use an int >= 1, or None for all members")
     reduction = args["actor_q_reduction"]

@@ -17,7 +17,7 @@ import torch as th
 from torch import nn
 from torch.nn import functional as F
 
-from sb3_omnet.common.masks import Members, SubnetMasks, member_rows
+from sb3_omnet.common.masks import Members, SubnetMasks, select_members
 
 #: ``"torch"``: torch.nn.Linear's initialisation (SB3's MLPs); ``"xavier"``: Xavier-uniform weights (gain 1) and
 #: zero biases, the initialisation of REDQ's and DroQ's reference code
@@ -116,7 +116,7 @@ class StackedLinear(MemberLinear):
         weight, bias = (self.weight.detach(), self.bias.detach()) if detach else (self.weight, self.bias)
         if self.n_members == 1 and (members is None or len(members) == 1):
             return weight.view(self.in_features, self.out_features), bias.view(1, self.out_features)
-        weight, bias = member_rows(weight, members), member_rows(bias, members)
+        weight, bias = select_members(weight, members), select_members(bias, members)
         return (weight[0], bias[0]) if weight.shape[0] == 1 else (weight, bias)
 
     def extra_repr(self) -> str:
@@ -163,7 +163,7 @@ class MaskedLinear(MemberLinear):
         if members is not None and len(members) > self.n_members:
             # more members than subnets (a subnet per gradient step or per sample, with repeats): mask the
             # weight once per subnet and copy rows, rather than copying masks and masking every row
-            return member_rows(weight * self.subnet_masks.select(None), members), bias
+            return select_members(weight * self.subnet_masks.select(None), members), bias
         masks = self.subnet_masks.select(members)
         return weight * (masks[0] if masks.shape[0] == 1 else masks), bias
 
@@ -194,7 +194,7 @@ class MemberLayerNorm(nn.Module):
         weight, bias = (self.weight.detach(), self.bias.detach()) if detach else (self.weight, self.bias)
         if weight.shape[0] == 1:
             return F.layer_norm(x, (self.features,), weight.view(-1), bias.view(-1))
-        weight, bias = member_rows(weight, members), member_rows(bias, members)
+        weight, bias = select_members(weight, members), select_members(bias, members)
         if x.dim() == 2 and weight.shape[0] == 1:  # one member's (B, features) input
             return F.layer_norm(x, (self.features,), weight.view(-1), bias.view(-1))
         return th.addcmul(bias, F.layer_norm(x, (self.features,)), weight)

@@ -12,7 +12,7 @@ from sb3_omnet.common.validation import is_int
 Members = th.Tensor | Sequence[int] | None
 
 
-def member_rows(stack: th.Tensor, members: Members) -> th.Tensor:
+def select_members(stack: th.Tensor, members: Members) -> th.Tensor:
     """
     The rows ``stack[members]`` of a per-member tensor, shape ``(K, ...)``.
 
@@ -104,7 +104,7 @@ class SubnetMasks(nn.Module):
         :param members: subnet indices (``K`` of them); ``None`` for all of them
         :return: the masks of those subnets as 0/1 floats, shape ``(K, *shape)`` (a view where possible)
         """
-        return member_rows(self.masks, members)
+        return select_members(self.masks, members)
 
     @th.no_grad()
     def binarize_(self) -> None:

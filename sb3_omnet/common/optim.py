@@ -100,6 +100,9 @@ def _masked_adam_step(optimizer: th.optim.Optimizer, weight: nn.Parameter, grad:
 
 
 @th.no_grad()
-def polyak_update_(target: list[th.Tensor], source: list[th.Tensor], tau: float) -> None:
-    """In place, in one fused call: ``target <- (1 - tau) * target + tau * source``."""
-    th._foreach_lerp_(target, source, tau)
+def fused_polyak_update(params: list[th.Tensor], target_params: list[th.Tensor], tau: float) -> None:
+    """
+    SB3's ``polyak_update`` (same argument order), in place and in one fused call:
+    ``target <- (1 - tau) * target + tau * param``.
+    """
+    th._foreach_lerp_(target_params, params, tau)

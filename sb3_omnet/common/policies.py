@@ -1,8 +1,6 @@
 """Actor and critic ensembles for the high-replay-ratio SAC family (SAC-20, REDQ, DroQ, OMNet)."""
 
-from collections.abc import Iterator
-from contextlib import contextmanager
-from typing import Any, ClassVar, Literal
+from typing import Any, ClassVar
 
 import numpy as np
 import torch as th
@@ -15,13 +13,12 @@ from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from stable_baselines3.sac.policies import LOG_STD_MAX, LOG_STD_MIN, SACPolicy
 from torch import nn
 
+from sb3_omnet.common.acting import EVAL_SUBNETS, ActingSubnets, EvalSubnets
 from sb3_omnet.common.layers import INITS, EnsembleMLP, Init, MaskedLinear, MemberLayerNorm, MemberLinear
 from sb3_omnet.common.masks import Members
 from sb3_omnet.common.observations import batch_size, map_observations
 from sb3_omnet.common.validation import check_int
 
-EvalSubnets = Literal["mean", "per_episode", "current"]
-EVAL_SUBNETS = ("mean", "per_episode", "current")
 SubnetSpec = tuple[int | None, float]  # (n_subnets, sparsity)
 
 
@@ -129,10 +126,9 @@ class EnsembleActor(BasePolicy):
     SAC's squashed-Gaussian actor on an :class:`EnsembleMLP` trunk with a single member, or with
     N masked subnets of one network (OMNet's actor) when ``subnets`` is given.
 
-    For a subnet actor, :attr:`subnet` holds the subnet each env's rollout uses (shape ``(n_envs,)``), and
-    ``eval_subnets`` says what :meth:`predict` uses outside rollouts:
-    ``"mean"`` the mean of all subnets' deterministic actions (a stochastic predict draws one subnet per
-    episode), ``"per_episode"`` one random subnet per episode, as in training, ``"current"`` :attr:`subnet`.
+    Which subnet acts is :attr:`acting`'s choice (:class:`~sb3_omnet.common.acting.ActingSubnets`: one subnet per
+    episode of each env in training rollouts, ``eval_subnets`` elsewhere); ``None`` for a dense actor, and for
+    infinitely many subnets, where every forward pass draws fresh masks.
 
     :param observation_space: observation space
     :param action_space: action space
@@ -186,10 +182,9 @@ class EnsembleActor(BasePolicy):
             out_heads=2,
         )
         self.action_dist = SquashedDiagGaussianDistribution(self.action_dim)
-        self.eval_subnets = eval_subnets
-        self.subnet: th.Tensor | None = None
-        self._eval_subnet: th.Tensor | None = None
-        self._in_rollout = False
+        finite = self.mlp.masked and not self.mlp.masked_weights()[0][1].infinite
+        self.acting = ActingSubnets(self.mlp.n_members, eval_subnets) if finite else None
+        self._eval_subnets: EvalSubnets = eval_subnets  # for a dense or infinite actor: only saved with it
 
     @property
     def n_subnets(self) -> int:
@@ -200,36 +195,10 @@ class EnsembleActor(BasePolicy):
     def has_subnets(self) -> bool:
         return self.mlp.masked
 
-    def draw_subnets(self, n: int) -> th.Tensor:
-        """:return: ``n`` subnet indices drawn uniformly (from the global torch RNG)."""
-        return th.randint(self.n_subnets, (n,), device=self.device)
-
-    @contextmanager
-    def rollout(self) -> Iterator[None]:
-        """Within this context the actor acts with :attr:`subnet`, one subnet per env (training rollouts)."""
-        self._in_rollout = True
-        try:
-            yield
-        finally:
-            self._in_rollout = False
-
-    def begin_episodes(self, episode_start: np.ndarray | None) -> None:
-        """
-        Draw a fresh evaluation subnet for each env whose episode starts (``"per_episode"`` predicts).
-
-        :param episode_start: one flag per env; ``None`` (no episode information): the next predict draws afresh
-        """
-        if not self.has_subnets:
-            return
-        if episode_start is None:
-            self._eval_subnet = None
-            return
-        if self._eval_subnet is None or len(self._eval_subnet) != len(episode_start):
-            self._eval_subnet = self.draw_subnets(len(episode_start))
-            return
-        starts = np.flatnonzero(episode_start)
-        if len(starts) > 0:
-            self._eval_subnet[th.as_tensor(starts, device=self.device)] = self.draw_subnets(len(starts))
+    @property
+    def eval_subnets(self) -> EvalSubnets:
+        """What acts outside training rollouts (see :class:`~sb3_omnet.common.acting.ActingSubnets`)."""
+        return self._eval_subnets if self.acting is None else self.acting.eval_subnets
 
     def _get_constructor_parameters(self) -> dict[str, Any]:
         data = super()._get_constructor_parameters()
@@ -290,26 +259,17 @@ class EnsembleActor(BasePolicy):
         actions, log_prob = self.action_dist.log_prob_from_params(mean, th.clamp(log_std, LOG_STD_MIN, LOG_STD_MAX))
         return actions.view(steps, batch, -1), log_prob.view(steps, batch)
 
-    def _members_for_predict(self, batch: int) -> th.Tensor | None:
-        if not self.has_subnets:
-            return None
-        if self.mlp.masked_weights()[0][1].infinite:  # a fresh mask for every forward pass
-            self.mlp.resample_masks_()
-            return th.arange(batch, device=self.device) % self.n_subnets
-        if self._in_rollout or self.eval_subnets == "current":
-            if self.subnet is None:
-                raise RuntimeError("actor.subnet is not set: assign one subnet index per env, or use eval_subnets='mean'")
-            return self.subnet.expand(batch) if len(self.subnet) == 1 else self.subnet
-        if self._eval_subnet is None or len(self._eval_subnet) != batch:
-            self._eval_subnet = self.draw_subnets(batch)
-        return self._eval_subnet
-
     def forward(self, obs: PyTorchObs, deterministic: bool = False) -> th.Tensor:
-        batch = batch_size(obs)
-        if self.has_subnets and deterministic and not self._in_rollout and self.eval_subnets == "mean":
-            mean, _ = self.dist_params(obs, None)
-            return th.tanh(mean).mean(dim=0)
-        mean, log_std = self.dist_params(obs, self._members_for_predict(batch))
+        members: th.Tensor | None = None  # the dense actor's one member
+        if self.acting is not None:
+            members = self.acting.subnets(batch_size(obs), deterministic)
+            if members is None:  # the mean of every subnet's deterministic action
+                mean, _ = self.dist_params(obs, None)
+                return th.tanh(mean).mean(dim=0)
+        elif self.has_subnets:  # infinitely many subnets: fresh masks, one per observation
+            self.mlp.resample_masks_()
+            members = th.arange(batch_size(obs)) % self.n_subnets
+        mean, log_std = self.dist_params(obs, members)
         if mean.shape[0] != 1:
             mean, log_std = mean.transpose(0, 1), log_std.transpose(0, 1)
         return self.action_dist.actions_from_params(mean[0], log_std[0], deterministic=deterministic)
@@ -476,11 +436,8 @@ class EnsembleSACPolicy(SACPolicy):
         episode_start: np.ndarray | None = None,
         deterministic: bool = False,
     ) -> tuple[np.ndarray, tuple[np.ndarray, ...] | None]:
-        # episode starts decide when a per-episode evaluation subnet is drawn; a deterministic "mean" predict
-        # uses every subnet and draws nothing (so evaluating does not move the training's random stream)
-        per_episode = self.actor.eval_subnets == "per_episode" or (self.actor.eval_subnets == "mean" and not deterministic)
-        if self.actor.has_subnets and per_episode and not self.actor._in_rollout:
-            self.actor.begin_episodes(None if episode_start is None else np.atleast_1d(episode_start))
+        if self.actor.acting is not None:  # episode starts decide when a per-episode subnet is drawn
+            self.actor.acting.begin_predict(None if episode_start is None else np.atleast_1d(episode_start), deterministic)
         return super().predict(observation, state, episode_start, deterministic)
 
 

@@ -170,7 +170,8 @@ class ValueBiasCallback(BaseCallback):
         """One stochastic episode: observations, scaled actions and the soft returns of its first states."""
         model = self.model
         actor = model.actor  # type: ignore[attr-defined]
-        subnet = actor.draw_subnets(1) if isinstance(actor, EnsembleActor) and actor.has_subnets else None
+        acting = actor.acting if isinstance(actor, EnsembleActor) else None
+        subnet = None if acting is None else acting.draw(1)  # one subnet per episode, as in training
         assert self.eval_env is not None, "made in _init_callback"
         reward_normalizer = model.get_vec_normalize_env()  # the critic learned from rewards normalised by it
         if seed is not None:

@@ -57,4 +57,4 @@ class SinDroQ(DroQ):
         "CnnPolicy": SinDroQCnnPolicy,
         "MultiInputPolicy": SinDroQMultiInputPolicy,
     }
-    required_n_critics = 1
+    required_n_members = 1

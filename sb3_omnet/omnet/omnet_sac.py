@@ -17,6 +17,7 @@ the ensemble configuration below, with ``N = n_subnets`` members that are masked
 from typing import Any, ClassVar
 
 import numpy as np
+import torch as th
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.policies import BasePolicy
@@ -53,6 +54,10 @@ class OMNetSAC(EnsembleSAC):
         "MultiInputPolicy": OMNetMultiInputPolicy,
     }
     policy: OMNetSACPolicy
+    argument_names: ClassVar[dict[str, str]] = {
+        "n_target_members": "n_target_subnets",
+        "n_updated_members": "n_updated_subnets",
+    }
 
     def __init__(
         self,
@@ -63,7 +68,7 @@ class OMNetSAC(EnsembleSAC):
         masked_updates: bool = True,
         **kwargs: Any,
     ) -> None:
-        for fixed in ("n_updated_critics", "n_target_critics", "actor_q_reduction"):
+        for fixed in ("n_updated_members", "n_target_members", "actor_q_reduction"):
             if fixed in kwargs:
                 raise ValueError(f"{fixed} is fixed by OMNet; use n_target_subnets or n_updated_subnets")
         for name, value, paper in (("n_target_subnets", n_target_subnets, 2), ("n_updated_subnets", n_updated_subnets, 1)):
@@ -71,38 +76,25 @@ class OMNetSAC(EnsembleSAC):
         super().__init__(
             policy,
             env,
-            n_updated_critics=n_updated_subnets,
-            n_target_critics=n_target_subnets,
+            n_updated_members=n_updated_subnets,
+            n_target_members=n_target_subnets,
             actor_q_reduction="mean",
             masked_updates=masked_updates,
             **kwargs,
         )
 
     def _setup_model(self) -> None:
-        try:
-            super()._setup_model()
-        except ValueError as error:
-            n_subnets = self.policy_kwargs.get("n_subnets", 5)
-            for core, name, value in (
-                ("n_target_critics", "n_target_subnets", self.n_target_critics),
-                ("n_updated_critics", "n_updated_subnets", self.n_updated_critics),
-            ):
-                if core in str(error):
-                    raise ValueError(
-                        f"{name}={value} is not allowed with n_subnets={n_subnets}: "
-                        f"it needs that many distinct subnets (use {name} <= n_subnets)"
-                    ) from None
-            raise
-        self.rollout_episode_counts = np.zeros(self.actor.n_subnets, dtype=np.int64)
-        self._draw_rollout_subnets()
+        super()._setup_model()
+        self._start_rollouts()
+        old_counts = self.__dict__.pop("rollout_episode_counts", None)  # loading a model saved by 0.1.0 before the rename
+        if old_counts is not None and self.actor.acting is not None:
+            self.actor.acting.episode_counts = th.as_tensor(old_counts, dtype=th.long)
+            self.actor.subnet = self.actor.acting.rollout  # type: ignore[assignment]  # SB3 loads the saved "actor.subnet" here
 
-    @property
-    def _finite_actor_subnets(self) -> bool:
-        return self.actor.has_subnets and not self.actor.mlp.masked_weights()[0][1].infinite
-
-    def _draw_rollout_subnets(self) -> None:
+    def _start_rollouts(self) -> None:
         """One fresh actor subnet per env (at construction and whenever ``learn`` resets the envs)."""
-        self.actor.subnet = self.actor.draw_subnets(self.n_envs) if self._finite_actor_subnets else None
+        if self.actor.acting is not None:
+            self.actor.acting.start_rollouts(self.n_envs)
 
     def _setup_learn(
         self,
@@ -115,27 +107,31 @@ class OMNetSAC(EnsembleSAC):
         envs_reset = reset_num_timesteps or self._last_obs is None
         result = super()._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
         if envs_reset:
-            self._draw_rollout_subnets()
+            self._start_rollouts()
         return result
 
     def _init_callback(self, callback: MaybeCallback, progress_bar: bool = False) -> BaseCallback:
         callbacks = callback_list(callback)
-        if self._finite_actor_subnets and not any(isinstance(c, SubnetEpisodeCallback) for c in callbacks):
+        if self.actor.acting is not None and not any(isinstance(c, SubnetEpisodeCallback) for c in callbacks):
             callbacks.insert(0, SubnetEpisodeCallback())
         return super()._init_callback(callbacks, progress_bar)
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         state_dicts, variables = super()._get_torch_save_params()
-        return state_dicts, [*variables, "actor.subnet"]  # the rollout subnet of each env
+        if self.actor.acting is None:
+            return state_dicts, variables
+        return state_dicts, [*variables, "actor.acting.rollout", "actor.acting.episode_counts"]
 
     def resume_episodes(self) -> bool:
         exact = super().resume_episodes()
         if not exact:  # new episodes get new subnets; at an episode boundary the saved ones are the right ones
-            self._draw_rollout_subnets()
+            self._start_rollouts()
         return exact
 
     def _sample_action(
         self, learning_starts: int, action_noise: ActionNoise | None = None, n_envs: int = 1
     ) -> tuple[np.ndarray, np.ndarray]:
-        with self.actor.rollout():  # each env acts with its episode's subnet
+        if self.actor.acting is None:
+            return super()._sample_action(learning_starts, action_noise, n_envs)
+        with self.actor.acting.rollouts():  # each env acts with its episode's subnet
             return super()._sample_action(learning_starts, action_noise, n_envs)

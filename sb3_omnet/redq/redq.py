@@ -26,8 +26,9 @@ class REDQ(EnsembleSAC):
         "CnnPolicy": REDQCnnPolicy,
         "MultiInputPolicy": REDQMultiInputPolicy,
     }
+    argument_names: ClassVar[dict[str, str]] = {"n_target_members": "n_target_critics"}
 
     def __init__(self, policy: str | type[REDQPolicy], env: GymEnv | str, n_target_critics: int = 2, **kwargs: Any) -> None:
-        kwargs.setdefault("n_updated_critics", None)
+        kwargs.setdefault("n_updated_members", None)
         kwargs.setdefault("actor_q_reduction", "mean")
-        super().__init__(policy, env, n_target_critics=n_target_critics, **kwargs)
+        super().__init__(policy, env, n_target_members=n_target_critics, **kwargs)

@@ -35,8 +35,8 @@ class SAC20(EnsembleSAC):
     }
 
     def __init__(self, policy: str | type[SAC20Policy], env: GymEnv | str, **kwargs: Any) -> None:
-        kwargs.setdefault("n_updated_critics", None)
-        kwargs.setdefault("n_target_critics", None)
+        kwargs.setdefault("n_updated_members", None)
+        kwargs.setdefault("n_target_members", None)
         kwargs.setdefault("actor_q_reduction", "mean")
         super().__init__(policy, env, **kwargs)
 
@@ -55,4 +55,4 @@ class SinSAC(SAC20):
         "CnnPolicy": SinSACCnnPolicy,
         "MultiInputPolicy": SinSACMultiInputPolicy,
     }
-    required_n_critics = 1
+    required_n_members = 1

@@ -66,4 +66,4 @@ class SRSinSAC(SRSAC):
         "CnnPolicy": SinSACCnnPolicy,
         "MultiInputPolicy": SinSACMultiInputPolicy,
     }
-    required_n_critics = 1
+    required_n_members = 1

@@ -30,191 +30,19 @@ algorithm does not accept, a bad value) print one line and exit with code 2.
 """
 
 import argparse
-import difflib
 import importlib.util
-import runpy
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 
-import gymnasium as gym
 import yaml
 
-import sb3_omnet  # registers this package's environments
-from sb3_omnet.common.checkpoints import latest_checkpoint
-from sb3_omnet.presets import HYPERPARAMS_DIR
+from sb3_omnet.zoo_commands import EXTRAS, NEEDS, enjoy, fail, load_from_hub, missing_extra, push_to_hub, record_video, train
 
 COMMANDS = (
     "train", "enjoy", "record-video", "push-to-hub", "load-from-hub", "sweep", "sweep-status", "plot", "maze-visitation",
     "trajectories", "diagnose",
 )  # fmt: skip
-
-
-#: optional modules -> the extra that installs them (``pip install "sb3-omnet[EXTRA]"``)
-EXTRAS = {"moviepy": "video", "pygame": "video", "seaborn": "plots", "scipy": "plots", "pandas": "plots", "rliable": "plots",
-          "wandb": "track"}  # fmt: skip
-#: the optional modules each command needs before it starts
-NEEDS = {"record-video": ("moviepy",), "plot": ("rliable",)}
-
-
-def _missing_extra(command: str, module: str) -> None:
-    extra = EXTRAS[module]
-    _fail(command, f'needs the optional package {module!r}: pip install "sb3-omnet[{extra}]" (or -e ".[{extra}]")')
-
-
-def _fail(command: str, message: str) -> None:
-    print(f"sb3-omnet {command}: error: {message}", file=sys.stderr)
-    raise SystemExit(2)
-
-
-def _check_common(command: str, args: argparse.Namespace) -> None:
-    algos = sb3_omnet.ALGORITHMS
-    if args.algo not in algos:
-        _fail(command, f"unknown algorithm {args.algo!r} (allowed: {', '.join(algos)})")
-    for module in args.gym_packages:
-        try:
-            __import__(module)
-        except ImportError as error:
-            _fail(command, f"--gym-packages: cannot import {module!r}: {error}")
-    if args.env not in gym.registry:
-        close = difflib.get_close_matches(args.env, list(gym.registry), n=3)
-        hint = f"; did you mean {', '.join(close)}?" if close else ""
-        _fail(command, f"unknown environment {args.env!r}: not a registered gymnasium id{hint}")
-
-
-def _check_hyperparameters(args: argparse.Namespace) -> None:
-    from sb3_omnet.zoo import accepted_hyperparameters
-
-    path = Path(args.conf_file) if args.conf_file else HYPERPARAMS_DIR / f"{args.algo}.yml"
-    if path.suffix in (".yml", ".yaml"):
-        if not path.is_file():
-            _fail("train", f"hyperparameter file {path} does not exist")
-        try:
-            with open(path) as file:
-                table = yaml.safe_load(file)
-        except yaml.YAMLError as error:
-            where = getattr(error, "problem_mark", None)
-            line = f" (line {where.line + 1})" if where is not None else ""
-            _fail("train", f"malformed hyperparameter file {path}{line}: {getattr(error, 'problem', error)}")
-        if not isinstance(table, dict) or not all(isinstance(v, dict) for v in table.values()):
-            _fail("train", f"malformed hyperparameter file {path}: expected a mapping of env id -> hyperparameters")
-        if args.env not in table and "default" not in table:
-            _fail("train", f"hyperparameter file {path} has no entry for {args.env!r} and no 'default' entry")
-        given = dict(table.get(args.env, table.get("default")))
-    else:
-        given = {}
-    for item in args.hyperparams or []:
-        if ":" not in item:
-            _fail("train", f"-params {item!r}: use name:value")
-        given[item.split(":", 1)[0]] = None
-    allowed = accepted_hyperparameters(args.algo)
-    for key in given:
-        if key not in allowed:
-            _fail("train", f"hyperparameter {key!r} is not accepted by {args.algo} (allowed: {', '.join(sorted(allowed))})")
-
-
-def _preparse(command: str, argv: Sequence[str]) -> argparse.Namespace:
-    parser = argparse.ArgumentParser(add_help=False)
-    parser.add_argument("--algo", default="omnet")
-    parser.add_argument("--env", default="Pendulum-v1")
-    parser.add_argument("--gym-packages", nargs="+", default=[])
-    parser.add_argument("-conf", "--conf-file", default=None)
-    parser.add_argument("-params", "--hyperparams", nargs="+", default=None)
-    parser.add_argument("-i", "--trained-agent", default="")
-    args, _ = parser.parse_known_args(argv)
-    return args
-
-
-def _run_zoo(command: str, argv: list[str], entry: Callable[[], object]) -> None:
-    from sb3_omnet.common.ensemble_sac import NonFiniteError
-    from sb3_omnet.zoo import UsageError, register
-
-    register()
-    saved = sys.argv
-    sys.argv = [f"sb3-omnet {command}", *argv]
-    try:
-        entry()
-    except UsageError as error:
-        _fail(command, str(error).splitlines()[0] if str(error) else type(error.__cause__).__name__)
-    except NonFiniteError as error:  # the model and replay buffer were saved; say where, without a traceback
-        print(f"sb3-omnet {command}: error: {error}", file=sys.stderr)
-        raise SystemExit(1) from None
-    finally:
-        sys.argv = saved
-
-
-def train(argv: list[str]) -> None:
-    """``sb3-omnet train``: rl_zoo3's ``train`` with this package's algorithms and hyperparameter files."""
-    argv = ["-i" if a == "--resume" else a for a in argv]
-    run_folder = None
-    if "--run-folder" in argv:  # ours, not rl_zoo3's: the run's exact folder
-        where = argv.index("--run-folder")
-        if where + 1 >= len(argv):
-            _fail("train", "--run-folder needs a folder")
-        run_folder = argv[where + 1]
-        del argv[where : where + 2]
-    if "-i" in argv and argv.index("-i") + 1 < len(argv) and Path(argv[argv.index("-i") + 1]).is_dir():
-        folder = argv[argv.index("-i") + 1]  # a run folder: its newest complete checkpoint
-        newest = latest_checkpoint(folder)
-        if newest is None:
-            _fail("train", f"--resume {folder}: no complete checkpoint (model zip with its replay buffer) in that folder")
-        argv[argv.index("-i") + 1] = str(newest)
-    if "--track" in argv and importlib.util.find_spec("wandb") is None:
-        _missing_extra("train", "wandb")
-    args = _preparse("train", argv)
-    if "--help" not in argv and "-h" not in argv:
-        _check_common("train", args)
-        _check_hyperparameters(args)
-        if args.trained_agent and (not args.trained_agent.endswith(".zip") or not Path(args.trained_agent).is_file()):
-            _fail("train", f"--resume {args.trained_agent!r}: not a checkpoint .zip file")
-    if not args.conf_file:
-        argv = [*argv, "-conf", str(HYPERPARAMS_DIR / f"{args.algo}.yml")]
-    if "--algo" not in argv:
-        argv = [*argv, "--algo", args.algo]
-    if sys.stdout.isatty() and not {"-P", "--progress"} & set(argv):
-        argv.append("-P")  # a progress bar with ETA on interactive runs
-
-    import rl_zoo3.train
-
-    from sb3_omnet.zoo import OMNetExperimentManager
-
-    rl_zoo3.train.ExperimentManager = OMNetExperimentManager  # type: ignore[misc]
-    OMNetExperimentManager.run_folder = run_folder
-    _run_zoo("train", argv, rl_zoo3.train.train)
-
-
-def enjoy(argv: list[str]) -> None:
-    """``sb3-omnet enjoy``: rl_zoo3's ``enjoy`` (watch a trained agent)."""
-    if "--help" not in argv and "-h" not in argv:
-        _check_common("enjoy", _preparse("enjoy", argv))
-    from rl_zoo3.enjoy import enjoy as zoo_enjoy
-
-    _run_zoo("enjoy", argv, zoo_enjoy)
-
-
-def record_video(argv: list[str]) -> None:
-    """``sb3-omnet record-video``: rl_zoo3's ``record_video`` (record a trained agent to mp4)."""
-    if "--help" not in argv and "-h" not in argv:
-        _check_common("record-video", _preparse("record-video", argv))
-    _run_zoo("record-video", argv, lambda: runpy.run_module("rl_zoo3.record_video", run_name="__main__"))
-
-
-def push_to_hub(argv: list[str]) -> None:
-    """``sb3-omnet push-to-hub``: rl_zoo3's ``push_to_hub`` (evaluate, model card, upload to the Hugging Face Hub)."""
-    if "--help" not in argv and "-h" not in argv:
-        _check_common("push-to-hub", _preparse("push-to-hub", argv))
-    from sb3_omnet import hub
-
-    _run_zoo("push-to-hub", argv, hub.push_to_hub)
-
-
-def load_from_hub(argv: list[str]) -> None:
-    """``sb3-omnet load-from-hub``: rl_zoo3's ``load_from_hub`` (a shared model into rl_zoo3's log layout)."""
-    if "--help" not in argv and "-h" not in argv:
-        _check_common("load-from-hub", _preparse("load-from-hub", argv))
-    from sb3_omnet import hub
-
-    _run_zoo("load-from-hub", argv, hub.load_from_hub)
 
 
 def _sweep_parser() -> argparse.ArgumentParser:
@@ -256,7 +84,7 @@ def _sweep_grid(args: argparse.Namespace) -> tuple[dict, str]:
     try:
         grid = load_grid(args.grid) if args.grid else {}
     except GridError as error:
-        _fail("sweep", str(error))
+        fail("sweep", str(error))
     if args.envs:
         grid["envs"] = args.envs
     if args.seeds:
@@ -271,14 +99,14 @@ def _sweep_grid(args: argparse.Namespace) -> tuple[dict, str]:
         for item in items:
             name, _, values = item.partition("=")
             if not name or not values:
-                _fail(
+                fail(
                     "sweep",
                     f"{flag} {item!r}: use NAME=VALUE{',V2' if key == 'axes' else ''} (e.g. policy_kwargs.sparsity=0.3)",
                 )
             try:
                 grid.setdefault(key, {})[name] = yaml.safe_load(f"[{values}]" if key == "axes" else values)
             except yaml.YAMLError:
-                _fail("sweep", f"{flag} {item!r}: cannot read the value(s) {values!r}")
+                fail("sweep", f"{flag} {item!r}: cannot read the value(s) {values!r}")
     name = Path(args.grid).stem if args.grid else "sweep"
     return grid, args.folder or grid.get("folder") or f"sweeps/{name}"
 
@@ -291,18 +119,18 @@ def sweep(argv: list[str]) -> None:
 
     args = _sweep_parser().parse_args(argv)
     if not args.grid and not args.algos:
-        _fail("sweep", "give a grid file (or a shipped grid's name) or --algos and --envs")
+        fail("sweep", "give a grid file (or a shipped grid's name) or --algos and --envs")
     for name in ("cpus_per_trial", "max_retries", "num_cpus"):
         value = getattr(args, name)
         if value is not None and value < (0 if name == "max_retries" else 1):
-            _fail("sweep", f"--{name.replace('_', '-')} {value}: must be >= {0 if name == 'max_retries' else 1}")
+            fail("sweep", f"--{name.replace('_', '-')} {value}: must be >= {0 if name == 'max_retries' else 1}")
     if args.gpus_per_trial < 0:
-        _fail("sweep", f"--gpus-per-trial {args.gpus_per_trial}: must be >= 0")
+        fail("sweep", f"--gpus-per-trial {args.gpus_per_trial}: must be >= 0")
     grid, folder = _sweep_grid(args)
     try:
         trials = expand(grid)
     except GridError as error:
-        _fail("sweep", str(error))
+        fail("sweep", str(error))
     if args.algos and "experiments" in grid:
         trials = [t for t in trials if t.algo in args.algos]
     if args.dry_run:
@@ -313,7 +141,7 @@ def sweep(argv: list[str]) -> None:
         by_state = run_sweep(trials, folder, grid, args.address, args.num_cpus, args.cpus_per_trial, args.gpus_per_trial,
                              args.max_retries, progress=not args.no_progress)  # fmt: skip
     except GridError as error:
-        _fail("sweep", str(error))
+        fail("sweep", str(error))
     print(format_summary(by_state))
     if by_state["failed"] or by_state["interrupted"]:
         raise SystemExit(1)
@@ -331,7 +159,7 @@ def sweep_status(argv: list[str]) -> None:
     args = parser.parse_args(argv)
     sources = grid_copies(args.folder) if Path(args.folder).is_dir() else [Path(args.folder)]
     if not sources or not sources[0].is_file():
-        _fail("sweep-status", f"{args.folder}: neither a sweep folder (no {GRID_COPY} in it) nor a grid file")
+        fail("sweep-status", f"{args.folder}: neither a sweep folder (no {GRID_COPY} in it) nor a grid file")
     trials_by_name: dict[str, Trial] = {}  # the trials of every grid run on the folder; the latest grid's settings first
     try:
         for source in sources:
@@ -339,7 +167,7 @@ def sweep_status(argv: list[str]) -> None:
             for trial in expand(grid):
                 trials_by_name.setdefault(trial.name, trial)
     except GridError as error:
-        _fail("sweep-status", str(error))
+        fail("sweep-status", str(error))
     if Path(args.folder).is_dir():  # and the trials run there by grids whose copy is gone
         for trial in trials_on_disk(args.folder):
             trials_by_name.setdefault(trial.name, trial)
@@ -367,16 +195,16 @@ def main(argv: Sequence[str] | None = None) -> None:
                 "plot": commands.plot, "maze-visitation": commands.maze_visitation,
                 "trajectories": commands.trajectories, "diagnose": commands.diagnose}  # fmt: skip
     if command not in handlers:
-        _fail(command, f"unknown command (allowed: {', '.join(COMMANDS)})")
+        fail(command, f"unknown command (allowed: {', '.join(COMMANDS)})")
     for module in NEEDS.get(command, ()):
         if importlib.util.find_spec(module) is None:
-            _missing_extra(command, module)
+            missing_extra(command, module)
     try:
         handlers[command](rest)
     except commands.CommandError as error:
-        _fail(command, str(error))
+        fail(command, str(error))
     except ModuleNotFoundError as error:  # an optional package imported on the way
         top = (error.name or "").partition(".")[0]
         if top not in EXTRAS:
             raise
-        _missing_extra(command, top)
+        missing_extra(command, top)

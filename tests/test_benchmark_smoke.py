@@ -1,9 +1,7 @@
 """Smoke test of the training-step benchmark (no timing assertions)."""
 
-import inspect
 import json
 import math
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -72,38 +70,46 @@ def test_benchmark_names_an_unknown_row(tmp_path):
     assert result.returncode == 2 and "unknown 'omnett'" in result.stderr
 
 
-def test_phases_attribute_samples_to_the_statements_of_train():
-    from benchmarks.phases import OTHER, PHASES, phase_lines, phase_shares
-    from sb3_omnet.common.ensemble_sac import EnsembleSAC
+def test_phase_shares_of_known_ranges():
+    from benchmarks.phases import OTHER, TRAIN, phase_shares
+    from sb3_omnet.common.profiling import CRITIC_BACKWARD, TD_TARGET
 
-    lines = phase_lines()
-    assert set(lines.values()) == set(PHASES)  # every phase found, in exactly one statement
-    source, first = inspect.getsourcelines(EnsembleSAC.train)
-    backward = next(first + i for i, text in enumerate(source) if "critic_loss.backward()" in text)
-    target = next(first + i for i, text in enumerate(source) if "self.critic_target.all_q_values(" in text)
-    assert lines[backward] == "critic backward" and lines[target] == "TD target: target critic pass"
-    frame = "EnsembleSAC.train (sb3_omnet/common/ensemble_sac.py:{})"
-    raw = "\n".join(
-        [
-            f"<module> (loop.py:3);{frame.format(backward)};run_backward (torch/autograd/graph.py:1) 30",
-            f"<module> (loop.py:3);{frame.format(target)};all_q_values (sb3_omnet/common/policies.py:93) 10",
-            f"<module> (loop.py:3);{frame.format(first)} 10",  # the def line: not a phase
-            "<module> (loop.py:5);build (benchmarks/train_step.py:80) 50",  # outside train: not counted
-        ]
-    )
-    shares, samples = phase_shares(raw, lines)
-    assert samples == 50
-    assert shares["critic backward"] == 0.6 and shares["TD target: target critic pass"] == 0.2 and shares[OTHER] == 0.2
+    ranges = [(TRAIN, 60.0), (TRAIN, 40.0), (CRITIC_BACKWARD, 30.0), (CRITIC_BACKWARD, 30.0), (TD_TARGET, 20.0)]
+    ranges.append(("aten::addmm", 50.0))  # an operator, not a phase: ignored
+    shares = phase_shares(ranges)
+    assert shares[CRITIC_BACKWARD] == 0.6 and shares[TD_TARGET] == 0.2 and math.isclose(shares[OTHER], 0.2)
     assert math.isclose(sum(shares.values()), 1.0)
+    with pytest.raises(ValueError, match="no profiled train call"):
+        phase_shares([(CRITIC_BACKWARD, 1.0)])
 
 
-@pytest.mark.skipif(shutil.which("py-spy") is None, reason="needs py-spy (pip install py-spy)")
+@pytest.mark.parametrize("order", ["with_critic", "after_critic"])
+def test_train_records_every_phase_only_under_a_profiler(order, monkeypatch):
+    from torch.profiler import ProfilerActivity, profile
+
+    from sb3_omnet import OMNetSAC
+    from sb3_omnet.common import profiling
+    from tests.conftest import fill_buffer
+
+    model = OMNetSAC("MlpPolicy", "Pendulum-v1", policy_kwargs=dict(net_arch=[16, 16]), actor_update=order, seed=0)
+    fill_buffer(model, 100)
+    opened = []
+    record_function = profiling.th.profiler.record_function
+    monkeypatch.setattr(profiling.th.profiler, "record_function", lambda name: opened.append(name) or record_function(name))
+    model.train(20, 16)
+    assert opened == []  # no profiler: no range opened
+    with profile(activities=[ProfilerActivity.CPU]) as profiler:
+        model.train(20, 16)
+    recorded = {event.name for event in profiler.events()}
+    assert set(profiling.PHASES) <= recorded and set(opened) == set(profiling.PHASES)
+
+
 def test_phases_of_a_short_run(tmp_path):
     subprocess.run(
-        [sys.executable, "-m", "benchmarks.phases", "--rows", "omnet", "--env", "Pendulum-v1", "--seconds", "3",
-         "--out", str(tmp_path)],
+        [sys.executable, "-m", "benchmarks.phases", "--rows", "omnet", "--env", "Pendulum-v1", "--seconds", "2",
+         "--profiled-calls", "2", "--out", str(tmp_path)],
         cwd=ROOT, check=True, capture_output=True, timeout=600,
     )  # fmt: skip
     record = json.loads((tmp_path / "phases_Pendulum-v1.json").read_text())["results"]["omnet"]
-    assert record["samples"] > 0 and record["ms_per_gradient_step"] > 0
+    assert record["profiled_calls"] == 2 and record["ms_per_gradient_step"] > 0
     assert record["shares"]["critic backward"] > 0 and math.isclose(sum(record["shares"].values()), 1.0)

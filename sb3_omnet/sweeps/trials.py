@@ -126,7 +126,7 @@ def run_trial(trial: Trial, folder: str | Path, threads: int = 1, device: str = 
 
 
 def _run_locked(trial: Trial, folder: Path, run: Path, threads: int, device: str) -> dict[str, Any]:
-    from sb3_omnet.cli import main as cli_main
+    from sb3_omnet.zoo_commands import train
 
     if trial_state(folder, trial) == "done":
         return read_state(run)
@@ -146,7 +146,7 @@ def _run_locked(trial: Trial, folder: Path, run: Path, threads: int, device: str
     with open(run / LOG_FILE, "a") as log, contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
         print(f"=== attempt {attempts}: sb3-omnet train {' '.join(argv)}", flush=True)
         try:
-            cli_main(["train", *argv])
+            train(argv)
         except SystemExit as error:
             code = error.code
         except BaseException:

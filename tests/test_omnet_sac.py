@@ -396,3 +396,25 @@ def test_learns_pendulum(seed):
     model.learn(5000)
     mean_return, _ = evaluate_policy(model, gym.make("Pendulum-v1"), n_eval_episodes=10, deterministic=True)
     assert mean_return > -400, mean_return
+
+
+def test_model_saved_before_the_renaming_loads(tmp_path, random_length_env):
+    """A file as 0.1.0 wrote it before docs/core.md's vocabulary: n_*_critics attributes, actor.subnet, counts in data."""
+    from stable_baselines3.common.save_util import load_from_zip_file, save_to_zip_file
+
+    model = small_model(random_length_env(), learning_starts=50, n_target_subnets=3, gradient_steps=1)
+    model.learn(120)  # episodes of 3 to 7 steps
+    model.save(tmp_path / "new.zip")
+    data, params, variables = load_from_zip_file(tmp_path / "new.zip")
+    data["n_target_critics"], data["n_updated_critics"] = data.pop("n_target_members"), data.pop("n_updated_members")
+    data["rollout_episode_counts"] = variables.pop("actor.acting.episode_counts").numpy()
+    variables["actor.subnet"] = variables.pop("actor.acting.rollout")
+    save_to_zip_file(tmp_path / "old.zip", data=data, params=params, pytorch_variables=variables)
+
+    loaded = OMNetSAC.load(tmp_path / "old.zip", env=model.get_env())
+    assert (loaded.n_target_members, loaded.n_updated_members) == (3, 1)
+    assert not {"n_target_critics", "n_updated_critics", "rollout_episode_counts"} & set(vars(loaded))
+    assert th.equal(loaded.actor.acting.rollout, model.actor.acting.rollout) and not hasattr(loaded.actor, "subnet")
+    assert th.equal(loaded.actor.acting.episode_counts, model.actor.acting.episode_counts)
+    assert loaded.actor.acting.episode_counts.sum() > 0
+    loaded.learn(20, reset_num_timesteps=False)  # and it trains on

@@ -122,6 +122,12 @@ class OMNetSAC(EnsembleSAC):
             return state_dicts, variables
         return state_dicts, [*variables, "actor.acting.rollout", "actor.acting.episode_counts"]
 
+    @classmethod
+    def load(cls, *args: Any, **kwargs: Any) -> "OMNetSAC":
+        model = super().load(*args, **kwargs)
+        model.actor.__dict__.pop("subnet", None)  # 0.1.0's name of acting.rollout, which the load has filled
+        return model  # type: ignore[return-value]
+
     def resume_episodes(self) -> bool:
         exact = super().resume_episodes()
         if not exact:  # new episodes get new subnets; at an episode boundary the saved ones are the right ones

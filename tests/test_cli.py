@@ -88,7 +88,7 @@ def test_train_writes_model_evaluations_checkpoints_and_tensorboard(trained):
     layout.ParseFromString(accumulator.Tensors(layout_event)[0].tensor_proto.string_val[0])
     assert [c.title for c in layout.category] == list(LAYOUT)
     charts = {chart.title: list(chart.multiline.tag) for c in layout.category for chart in c.chart}
-    assert charts["critic subnet updates"] == [r"subnets/critic_updates_\d+", r"members/critic_updates_\d+"]
+    assert charts["critic subnet (or member) updates"] == [r"(subnets|members)/critic_updates_\d+"]
 
 
 def test_diagnose_reports_each_checkpoint_on_its_replay_buffer(trained, tmp_path):

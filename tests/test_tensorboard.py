@@ -32,7 +32,7 @@ def test_python_users_get_the_grouped_dashboard_with_their_curves(tmp_path):
     assert [c["title"] for c in layout["category"]] == list(LAYOUT)
     charts = {chart["title"]: chart["multiline"]["tag"] for c in layout["category"] for chart in c["chart"]}
     # each grouped chart is filled from the run's curves: the chart's tag patterns as the plugin resolves them
-    for title in ("critic loss", "policy entropy and its target", "critic subnet updates", "train episode return"):
+    for title in ("critic loss", "policy entropy and its target", "critic subnet (or member) updates", "train episode return"):
         for pattern in charts[title]:
             data = _get(url + f"data/plugin/custom_scalars/scalars?run={quote(run)}&tag={quote(pattern)}")
             assert data["regex_valid"] and data["tag_to_events"], (title, pattern)

@@ -27,7 +27,7 @@ LAYOUT: dict[str, dict[str, list]] = {
         "agreement of the members' action-gradients": ["Multiline", [r"train/q_grad_ratio", r"train/q_grad_cosine"]],
     },
     "Subnets": {
-        "critic subnet updates": ["Multiline", [r"subnets/critic_updates_\d+", r"members/critic_updates_\d+"]],
+        "critic subnet (or member) updates": ["Multiline", [r"(subnets|members)/critic_updates_\d+"]],
         "actor subnet updates": ["Multiline", [r"subnets/actor_updates_\d+"]],
         "rollout episodes per actor subnet": ["Multiline", [r"subnets/rollout_episodes_\d+"]],
     },

@@ -98,3 +98,13 @@ def test_single_file_learns_pendulum():
     reference = single_file()
     mean_return = reference.main(reference.Args(env_id="Pendulum-v1", total_timesteps=5000, learning_starts=1000, seed=0))
     assert mean_return > -400, mean_return  # the bar of OMNetSAC's own Pendulum test
+
+
+def test_single_file_runs_from_the_command_line():
+    import subprocess
+
+    command = [sys.executable, str(PATH), "--total-timesteps", "230", "--learning-starts", "200", "--hidden", "16", "16",
+               "--batch-size", "16", "--masked-updates", "false"]  # fmt: skip
+    result = subprocess.run(command, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert "t=200 return=" in result.stdout and "mean evaluation return: -" in result.stdout

@@ -41,7 +41,7 @@ from sb3_omnet.zoo_commands import EXTRAS, NEEDS, enjoy, fail, load_from_hub, mi
 
 COMMANDS = (
     "train", "enjoy", "record-video", "push-to-hub", "load-from-hub", "sweep", "sweep-status", "plot", "maze-visitation",
-    "trajectories", "diagnose",
+    "trajectories", "diagnose", "value-bias",
 )  # fmt: skip
 
 
@@ -193,7 +193,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     handlers = {"train": train, "enjoy": enjoy, "record-video": record_video, "push-to-hub": push_to_hub,
                 "load-from-hub": load_from_hub, "sweep": sweep, "sweep-status": sweep_status,
                 "plot": commands.plot, "maze-visitation": commands.maze_visitation,
-                "trajectories": commands.trajectories, "diagnose": commands.diagnose}  # fmt: skip
+                "trajectories": commands.trajectories, "diagnose": commands.diagnose,
+                "value-bias": commands.value_bias}  # fmt: skip
     if command not in handlers:
         fail(command, f"unknown command (allowed: {', '.join(COMMANDS)})")
     for module in NEEDS.get(command, ()):

@@ -125,6 +125,43 @@ def test_diagnose_reports_each_checkpoint_on_its_replay_buffer(trained, tmp_path
     assert failed.returncode == 2 and "--algo: give one value per run (2)" in failed.stderr
 
 
+def test_value_bias_measures_each_checkpoint_afterwards(trained, tmp_path):
+    import shutil
+
+    import gymnasium as gym
+    from stable_baselines3.common.logger import Logger
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from sb3_omnet.analysis.figures import value_bias_curves
+    from sb3_omnet.analysis.runs import find_runs
+    from sb3_omnet.common.value_bias import ValueBiasCallback
+
+    run = tmp_path / "logs" / "omnet" / "Pendulum-v1_1"
+    shutil.copytree(trained / "logs" / "omnet" / "Pendulum-v1_1", run)
+    result = cli("value-bias", str(run), "--n-pairs", "50", "--seed", "3", "-o", str(tmp_path / "out"), cwd=tmp_path)
+    assert "| 200 | " in result.stdout and "| 400 | " in result.stdout
+    written = np.load(run / "value_bias.npz")
+    assert list(written["timesteps"]) == [200.0, 400.0]
+    # the first measurement by hand: the 200-step checkpoint (not the final model), on the run's env, seed 3 + 0
+    env = DummyVecEnv([lambda: gym.make("Pendulum-v1")])
+    model = OMNetSAC.load(run / "rl_model_200_steps.zip", env=env, device="cpu")
+    model.set_logger(Logger(folder=None, output_formats=[]))
+    callback = ValueBiasCallback(env, n_pairs=50, seed=3)
+    callback.init_callback(model)
+    callback.num_timesteps = 200
+    th.manual_seed(3)
+    expected = callback.measure()
+    for key, value in expected.items():
+        assert written[key][0] == pytest.approx(value, rel=1e-6), key
+    # the file is the one the callback writes: sb3-omnet plot draws it
+    (curve,) = value_bias_curves(find_runs(str(tmp_path / "logs"))).values()
+    assert list(curve[0]) == [200.0, 400.0] and curve[1].shape == (1, 2)
+    again = cli("value-bias", str(run), "--n-pairs", "50", cwd=tmp_path, check=False)
+    assert again.returncode == 2 and "value_bias.npz exists" in again.stderr
+    assert cli("value-bias", str(run), "--n-pairs", "50", "--steps", "400", "--overwrite", cwd=tmp_path).returncode == 0
+    assert list(np.load(run / "value_bias.npz")["timesteps"]) == [400.0]
+
+
 def test_enjoy_loads_the_trained_agent(trained):
     result = cli("enjoy", "--algo", "omnet", "--env", "Pendulum-v1", "-f", "logs", "--exp-id", "1", "-n", "20", "--no-render",
                  cwd=trained)  # fmt: skip

@@ -289,6 +289,20 @@ def test_save_load_round_trip(tmp_path):
     loaded.learn(20, reset_num_timesteps=False)
 
 
+def test_eval_subnets_set_on_the_actor_is_what_a_save_keeps(tmp_path):
+    model = small_model(policy_kwargs=dict(eval_subnets="mean"))
+    model.actor.acting.eval_subnets = "per_episode"
+    model.save(tmp_path / "omnet")
+    model.actor.save(tmp_path / "actor")
+    model.policy.save(tmp_path / "policy")
+    loaded = OMNetSAC.load(tmp_path / "omnet")
+    assert loaded.actor.acting.eval_subnets == "per_episode"
+    assert type(model.actor).load(tmp_path / "actor").acting.eval_subnets == "per_episode"
+    assert OMNetSACPolicy.load(tmp_path / "policy").actor.acting.eval_subnets == "per_episode"
+    dense = small_model(policy_kwargs=dict(subnet_actor=False, eval_subnets="current"))
+    assert dense.actor.acting is None and dense.actor.eval_subnets == "current"
+
+
 def test_learn_logs_subnet_statistics(tmp_path):
     from stable_baselines3.common.logger import configure
 

@@ -259,25 +259,22 @@ def trajectories(argv: list[str]) -> None:
     print(f"wrote {', '.join(str(p) for p in written)}")
 
 
-def diagnose(argv: list[str]) -> None:
-    """``sb3-omnet diagnose RUN [RUN ...]``: policy entropy, action spread and the critic's action-gradients per checkpoint."""
-    import sb3_omnet
-    from sb3_omnet.analysis import diagnose as diagnostics
-    from sb3_omnet.common.ensemble_sac import EnsembleSAC
-
-    parser = argparse.ArgumentParser(
-        prog="sb3-omnet diagnose", description="Policy diagnostics of runs' checkpoints, on their replay buffers."
-    )
-    parser.add_argument("runs", nargs="+", help="run folders with checkpoints (rl_model_<N>_steps.zip) and a replay buffer")
+def _checkpoint_runs_parser(prog: str, description: str, what: str) -> argparse.ArgumentParser:
+    """The arguments of the commands that read runs' checkpoints: runs, their algorithms, labels, steps, seed, -o."""
+    parser = argparse.ArgumentParser(prog=prog, description=description)
+    parser.add_argument("runs", nargs="+", help=f"run folders with checkpoints (rl_model_<N>_steps.zip){what}")
     parser.add_argument(
         "--algo", nargs="+", help="the algorithm that trained each run, or one for all (default: each run's parent folder)"
     )
     parser.add_argument("--labels", nargs="+", help="a name per run in the table (default: the folders as given)")
     parser.add_argument("--steps", nargs="+", type=int, help="env steps to report (default: every checkpoint)")
-    parser.add_argument("--n", type=int, default=2560, help="observations per checkpoint (default: 2560)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the observation draw and of the policy's samples")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the policy's samples (and of what the command draws)")
     parser.add_argument("-o", "--out", default=None, help="output folder (default: <run>/figures for one run)")
-    args = parser.parse_args(argv)
+    return parser
+
+
+def _checkpoint_runs(args: argparse.Namespace) -> list[tuple[Path, str, str]]:
+    """:return: (run folder, algorithm name, label) of each run of a :func:`_checkpoint_runs_parser` command"""
     runs = [Path(run) for run in args.runs]
     algos = args.algo or [run.parent.name for run in runs]
     labels = args.labels or args.runs
@@ -288,10 +285,25 @@ def diagnose(argv: list[str]) -> None:
             raise CommandError(f"{name}: give one value per run ({len(runs)}), or none")
     if args.out is None and len(runs) > 1:
         raise CommandError("-o is needed with several runs")
+    return list(zip(runs, algos, labels))
+
+
+def diagnose(argv: list[str]) -> None:
+    """``sb3-omnet diagnose RUN [RUN ...]``: policy entropy, action spread and the critic's action-gradients per checkpoint."""
+    import sb3_omnet
+    from sb3_omnet.analysis import diagnose as diagnostics
+    from sb3_omnet.common.ensemble_sac import EnsembleSAC
+
+    parser = _checkpoint_runs_parser(
+        "sb3-omnet diagnose", "Policy diagnostics of runs' checkpoints, on their replay buffers.", " and a replay buffer"
+    )
+    parser.add_argument("--n", type=int, default=2560, help="observations per checkpoint (default: 2560)")
+    args = parser.parse_args(argv)
+    runs = _checkpoint_runs(args)
     if args.n < 2:
         raise CommandError(f"--n={args.n} is not allowed: use an int >= 2")
     results = {}
-    for run, algo, label in zip(runs, algos, labels):
+    for run, algo, label in runs:
         algorithm = sb3_omnet.ALGORITHMS.get(algo)
         if algorithm is None or not issubclass(algorithm, EnsembleSAC):
             raise CommandError(f"{run}: algorithm {algo!r} is not one of this package's ensemble algorithms (pass --algo)")
@@ -301,5 +313,41 @@ def diagnose(argv: list[str]) -> None:
             raise CommandError(str(error)) from None
     table = diagnostics.markdown_table(results)
     data = {label: {str(step): values for step, values in by_step.items()} for label, by_step in results.items()}
-    _write(Path(args.out or runs[0] / "figures"), "diagnostics", table, data)
+    _write(Path(args.out or runs[0][0] / "figures"), "diagnostics", table, data)
+    print(table)
+
+
+def value_bias(argv: list[str]) -> None:
+    """``sb3-omnet value-bias RUN [RUN ...]``: the value bias of runs' checkpoints, written as their ``value_bias.npz``."""
+    import sb3_omnet
+    from sb3_omnet.analysis import checkpoint_bias
+
+    parser = _checkpoint_runs_parser(
+        "sb3-omnet value-bias", "The value bias of runs' checkpoints, measured afterwards as the value-bias callback does.", ""
+    )
+    parser.add_argument("--env", default=None, help="env id to roll out (default: the run's, from its <env>/args.yml)")
+    parser.add_argument("--n-pairs", type=int, default=1000, help="(s, a) pairs per measurement (REDQ: 1000)")
+    parser.add_argument("--keep-first", type=int, default=350, help="states kept from the start of each episode (REDQ: ~350)")
+    parser.add_argument("--overwrite", action="store_true", help="replace a run's value_bias.npz")
+    args = parser.parse_args(argv)
+    runs = _checkpoint_runs(args)
+    for name in ("n_pairs", "keep_first"):
+        if getattr(args, name) < 1:
+            raise CommandError(f"--{name.replace('_', '-')}={getattr(args, name)} is not allowed: use an int >= 1")
+    results = {}
+    for run, algo, label in runs:
+        algorithm = sb3_omnet.ALGORITHMS.get(algo)
+        if algorithm is None:
+            raise CommandError(f"{run}: unknown algorithm {algo!r} (pass --algo; allowed: {', '.join(sb3_omnet.ALGORITHMS)})")
+        try:
+            path = checkpoint_bias.output_path(run, args.overwrite)  # refused before measuring, not after
+            results[label] = checkpoint_bias.measure_checkpoints(
+                run, algorithm, args.steps, args.env, args.n_pairs, args.keep_first, args.seed
+            )
+        except ValueError as error:
+            raise CommandError(str(error)) from None
+        np.savez(path, **results[label])  # type: ignore[arg-type]
+    table = checkpoint_bias.markdown_table(results)
+    data = {label: {key: values.tolist() for key, values in arrays.items()} for label, arrays in results.items()}
+    _write(Path(args.out or runs[0][0] / "figures"), "value_bias", table, data)
     print(table)

@@ -184,7 +184,8 @@ class EnsembleActor(BasePolicy):
         self.action_dist = SquashedDiagGaussianDistribution(self.action_dim)
         finite = self.mlp.masked and not self.mlp.masked_weights()[0][1].infinite
         self.acting = ActingSubnets(self.mlp.n_members, eval_subnets) if finite else None
-        self._eval_subnets: EvalSubnets = eval_subnets  # for a dense or infinite actor: only saved with it
+        # a dense or infinite actor has no subnet to choose: it only keeps the argument to save it
+        self._unused_eval_subnets: EvalSubnets | None = eval_subnets if self.acting is None else None
 
     @property
     def n_subnets(self) -> int:
@@ -198,7 +199,10 @@ class EnsembleActor(BasePolicy):
     @property
     def eval_subnets(self) -> EvalSubnets:
         """What acts outside training rollouts (see :class:`~sb3_omnet.common.acting.ActingSubnets`)."""
-        return self._eval_subnets if self.acting is None else self.acting.eval_subnets
+        if self.acting is not None:
+            return self.acting.eval_subnets
+        assert self._unused_eval_subnets is not None
+        return self._unused_eval_subnets
 
     def _get_constructor_parameters(self) -> dict[str, Any]:
         data = super()._get_constructor_parameters()
@@ -364,7 +368,7 @@ class EnsembleSACPolicy(SACPolicy):
             dropout=dropout,
             init=init,
         )
-        self._eval_subnets: EvalSubnets = eval_subnets
+        self._eval_subnets: EvalSubnets = eval_subnets  # read by make_actor; afterwards the actor owns it
         super().__init__(
             observation_space,
             action_space,
@@ -412,7 +416,7 @@ class EnsembleSACPolicy(SACPolicy):
         data = super()._get_constructor_parameters()
         for key in ("use_sde", "log_std_init", "use_expln", "clip_mean"):
             data.pop(key, None)
-        data.update(self._ensemble_kwargs, eval_subnets=self._eval_subnets)
+        data.update(self._ensemble_kwargs, eval_subnets=self.actor.eval_subnets)
         return data
 
     def set_training_mode(self, mode: bool) -> None:

@@ -122,6 +122,12 @@ class OMNetSAC(EnsembleSAC):
             return state_dicts, variables
         return state_dicts, [*variables, "actor.acting.rollout", "actor.acting.episode_counts"]
 
+    def save(self, *args: Any, **kwargs: Any) -> None:
+        # SB3 rebuilds the policy from policy_kwargs: an eval_subnets set on model.actor.acting is saved through them
+        if self.actor.acting is not None:
+            self.policy_kwargs = {**self.policy_kwargs, "eval_subnets": self.actor.acting.eval_subnets}
+        super().save(*args, **kwargs)
+
     @classmethod
     def load(cls, *args: Any, **kwargs: Any) -> "OMNetSAC":
         model = super().load(*args, **kwargs)

@@ -15,7 +15,7 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.logger import Logger
 from stable_baselines3.common.vec_env import DummyVecEnv
 
-from sb3_omnet.analysis.diagnose import checkpoint_steps
+from sb3_omnet.analysis.diagnose import find_checkpoints
 from sb3_omnet.common.value_bias import ValueBiasCallback
 
 BIAS_FILE = "value_bias.npz"
@@ -63,18 +63,12 @@ def measure_checkpoints(
     :param seed: the k-th measurement resets its env with ``seed + k`` (as the callback's) and seeds torch with it
     :return: the arrays of ``value_bias.npz``: ``timesteps``, ``mean``, ``normalized_mean``, ``normalized_std``
     """
-    checkpoints = {checkpoint_steps(p): p for p in run.glob("rl_model_*_steps.zip")}
-    if not checkpoints:
-        raise ValueError(f"{run}: no checkpoints rl_model_<N>_steps.zip (train with --save-freq)")
-    chosen = sorted(checkpoints) if steps is None else sorted(steps)
-    missing = sorted(set(chosen) - set(checkpoints))
-    if missing:
-        raise ValueError(f"{run}: no checkpoint at env steps {missing} (have: {sorted(checkpoints)})")
+    checkpoints = find_checkpoints(run, None if steps is None else sorted(steps))
     env_id, env_kwargs = run_env(run) if env is None else (env, {})
     history: dict[str, list[float]] = {"timesteps": [], "mean": [], "normalized_mean": [], "normalized_std": []}
-    for k, step in enumerate(chosen):
+    for k, checkpoint in enumerate(checkpoints.values()):
         eval_env = DummyVecEnv([lambda: gym.make(env_id, **env_kwargs)])
-        model = algorithm.load(checkpoints[step], env=eval_env, device="cpu")  # callbacks need the model's env
+        model = algorithm.load(checkpoint, env=eval_env, device="cpu")  # callbacks need the model's env
         model.set_logger(Logger(folder=None, output_formats=[]))  # records nothing: the result is returned
         callback = ValueBiasCallback(eval_env, n_pairs=n_pairs, keep_first=keep_first, seed=seed + k)
         callback.init_callback(model)

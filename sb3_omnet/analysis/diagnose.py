@@ -67,6 +67,23 @@ def checkpoint_steps(path: Path) -> int:
     return int(re.findall(r"_(\d+)_steps", path.name)[0])
 
 
+def find_checkpoints(run: Path, steps: list[int] | None = None) -> dict[int, Path]:
+    """
+    :param run: a run folder with checkpoints ``rl_model_<N>_steps.zip``
+    :param steps: the env steps wanted (default: every checkpoint)
+    :return: env step -> checkpoint, in the order of the steps
+    :raises ValueError: without checkpoints, or without one at a wanted step
+    """
+    checkpoints = {checkpoint_steps(p): p for p in run.glob("rl_model_*_steps.zip")}
+    if not checkpoints:
+        raise ValueError(f"{run}: no checkpoints rl_model_<N>_steps.zip (train with --save-freq)")
+    chosen = sorted(checkpoints) if steps is None else steps
+    missing = sorted(set(chosen) - set(checkpoints))
+    if missing:
+        raise ValueError(f"{run}: no checkpoint at env steps {missing} (have: {sorted(checkpoints)})")
+    return {step: checkpoints[step] for step in chosen}
+
+
 def diagnose_run(
     run: Path, algorithm: type[EnsembleSAC], steps: list[int] | None = None, n: int = 2560, seed: int = 0
 ) -> dict[int, dict[str, float]]:
@@ -78,16 +95,13 @@ def diagnose_run(
     :param seed: seed of the draw of observations and of the policy's samples
     :return: env step -> diagnostics (with ``eval/mean_reward`` where an evaluation ran at that step)
     """
-    checkpoints = {checkpoint_steps(p): p for p in run.glob("rl_model_*_steps.zip")}
     buffers = sorted(run.glob("rl_model_replay_buffer_*_steps.pkl"), key=checkpoint_steps)
-    if not checkpoints or not buffers:
+    if not buffers:
         raise ValueError(f"{run}: needs checkpoints and a replay buffer (train with --save-freq)")
     if list(run.glob("**/vecnormalize.pkl")):
         raise ValueError(f"{run}: observations are normalised (VecNormalize), which diagnose does not support")
-    chosen = sorted(checkpoints) if steps is None else steps
-    missing = sorted(set(chosen) - set(checkpoints))
-    if missing:
-        raise ValueError(f"{run}: no checkpoint at env steps {missing} (have: {sorted(checkpoints)})")
+    checkpoints = find_checkpoints(run, steps)
+    chosen = list(checkpoints)
     evaluations: dict[int, float] = {}
     if (run / "evaluations.npz").is_file():
         data = np.load(run / "evaluations.npz")

@@ -164,6 +164,31 @@ def test_plot_tabulates_the_value_bias_on_the_steps_every_seed_measured(tmp_path
     assert (tmp_path / "fig" / "value_bias.png").stat().st_size > 0
 
 
+def test_plot_max_timesteps_compares_runs_of_different_budgets_at_equal_steps(tmp_path):
+    # "long" ran to 3000 steps (a jump at 3000), "short" to 2000: at --max-timesteps 2000 both are scored at 2000
+    for seed in (0, 1):
+        folder = _run(tmp_path / "runs", "long", "omnet", "Hopper-v4", seed, [[10, 10], [20, 20], [900, 900]])
+        np.savez(folder / "value_bias.npz", timesteps=np.array([1000.0, 3000.0]), normalized_mean=np.array([0.5, 9.0]))
+        _run(tmp_path / "runs", "short", "redq", "Hopper-v4", seed, [[10, 10], [40, 40]])
+    _run(tmp_path / "runs", "late", "sac", "Hopper-v4", 0, [[5, 5]], step=2500)  # no evaluation before 2000
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "all"), "--last-steps", "1000", "--no-flops"])
+    assert json.loads((tmp_path / "all" / "summary.json").read_text())["normalized_scores"]["long"]["raw"]["Hopper-v4"] == 900
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), "--last-steps", "1000", "--no-flops", "-max", "2000"])
+    data = json.loads((tmp_path / "fig" / "summary.json").read_text())
+    assert data["normalized_scores"]["long"]["raw"] == {"Hopper-v4": 20.0}
+    assert data["normalized_scores"]["short"]["normalized"] == {"Hopper-v4": 1.0} and "late" not in data["normalized_scores"]
+    summary = (tmp_path / "fig" / "summary.md").read_text()
+    assert "evaluations up to env step 2000" in summary and "ending before it" not in summary
+    assert "| long | Hopper-v4 | 1000 | 0.50 ± 0.00 |" in summary and "| 3000 |" not in summary
+    # a run that ends before the limit is named: its window is its own last steps, not the others'
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "more"), "--last-steps", "1000", "--no-flops", "-max", "2500"])
+    first = (tmp_path / "more" / "summary.md").read_text().splitlines()[0]
+    assert first.endswith("env step 2500; ending before it: short Hopper-v4 seed 0 (2000), short Hopper-v4 seed 1 (2000)")
+    with pytest.raises(SystemExit) as error:
+        main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "none"), "--no-flops", "-max", "500"])
+    assert error.value.code == 2
+
+
 def test_plot_flops_scatter_counts_the_saved_models(tmp_path):
     root = tmp_path / "runs"
     for label, algo in (("omnet", "omnet"), ("redq", "redq")):

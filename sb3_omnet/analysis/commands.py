@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from sb3_omnet.analysis.runs import Run, find_runs, group_runs
+from sb3_omnet.analysis.runs import Run, find_runs, group_runs, until
 
 
 class CommandError(ValueError):
@@ -52,10 +52,18 @@ def plot(argv: list[str]) -> None:
     parser.add_argument("--last-steps", type=int, default=50_000, help="window of the normalized score (paper: 50K)")
     parser.add_argument("--steps", nargs="+", type=int, help="env steps of the returns table (default: all)")
     parser.add_argument("--no-flops", action="store_true", help="skip the FLOPs count and scatter")
+    parser.add_argument("-max", "--max-timesteps", type=int, default=None,
+                        help="drop the evaluations after this env step (runs of different budgets; default: all)")  # fmt: skip
     args = parser.parse_args(argv)
     if args.last_steps < 1:
         raise CommandError(f"--last-steps {args.last_steps}: must be >= 1")
-    runs = _runs(args.folder, args.labels)
+    if args.max_timesteps is not None and args.max_timesteps < 1:
+        raise CommandError(f"--max-timesteps {args.max_timesteps}: must be >= 1")
+    found = runs = _runs(args.folder, args.labels)
+    if args.max_timesteps is not None:
+        runs = until(found, args.max_timesteps)
+        if not runs:
+            raise CommandError(f"{args.folder}: no run has an evaluation at or before env step {args.max_timesteps}")
     out = Path(args.out or Path(args.folder) / "figures")
     groups = group_runs(runs)
     written = figures.plot_learning_curves(groups, out)
@@ -81,10 +89,10 @@ def plot(argv: list[str]) -> None:
         flops = {label: float(np.mean(values)) for label, values in ratios.items()}
         if flops and all(np.isfinite(table[label]["mean"]) for label in flops):
             written += figures.plot_flops_scatter(table, flops, out)
-    bias_curves = figures.value_bias_curves(runs)
+    bias_curves = figures.value_bias_curves(runs, args.max_timesteps)
     written += figures.plot_value_bias(bias_curves, out) or []
     sections = [
-        f"Runs: {args.folder} ({len(runs)} runs)",
+        f"Runs: {args.folder} ({len(runs)} runs)" + _budget_line(found, args.max_timesteps),
         figures.scores_markdown(table, args.last_steps, flops or None),
         "Evaluation returns:",
         figures.returns_markdown(groups, args.steps),
@@ -102,6 +110,15 @@ def plot(argv: list[str]) -> None:
     _write(out, "summary", markdown, data)
     print(markdown)
     print(f"wrote {', '.join(str(p) for p in written)} and {out / 'summary.md'}, {out / 'summary.json'}")
+
+
+def _budget_line(runs: list[Run], max_timesteps: int | None) -> str:
+    """:return: what ``--max-timesteps`` kept, naming the runs that ended before it (those are scored on their own
+    last steps, not at the others' env steps)"""
+    if max_timesteps is None:
+        return ""
+    short = [f"{r.label} {r.env} seed {r.seed} ({int(r.timesteps[-1])})" for r in runs if r.timesteps[-1] < max_timesteps]
+    return f", evaluations up to env step {max_timesteps}" + (f"; ending before it: {', '.join(short)}" if short else "")
 
 
 def _rliable_statistics(groups: dict, table: dict[str, dict], runs: list[Run], last_steps: int) -> dict[str, Any] | None:

@@ -128,9 +128,10 @@ def plot_flops_scatter(table: dict[str, dict], flops_vs_redq: dict[str, float], 
 BiasCurves = dict[tuple[str, str], tuple[np.ndarray, np.ndarray]]
 
 
-def value_bias_curves(runs: list[Run]) -> BiasCurves:
+def value_bias_curves(runs: list[Run], max_timesteps: int | None = None) -> BiasCurves:
     """
     :param runs: runs, those with a ``value_bias.npz`` are used
+    :param max_timesteps: the last env step kept (default: all)
     :return: per (label, env), the env steps every seed measured and the normalized bias at them, (seeds, steps)
     """
     curves: BiasCurves = {}
@@ -139,6 +140,10 @@ def value_bias_curves(runs: list[Run]) -> BiasCurves:
         steps = loaded[0]["timesteps"]
         for data in loaded[1:]:
             steps = np.intersect1d(steps, data["timesteps"])
+        if max_timesteps is not None:
+            steps = steps[steps <= max_timesteps]
+        if len(steps) == 0:
+            continue
         curves[key] = steps, np.array([d["normalized_mean"][np.searchsorted(d["timesteps"], steps)] for d in loaded])
     return curves
 

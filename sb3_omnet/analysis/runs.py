@@ -3,7 +3,7 @@ Run folders in rl_zoo3's log layout (``<root>/[<label>/]<algo>/<env>_<id>/evalua
 train`` and ``sb3-omnet sweep`` write them, read into :class:`Run` s grouped by label and env.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -104,6 +104,21 @@ def find_runs(root: str | Path) -> list[Run]:
     if not runs:
         raise ValueError(f"{root}: no runs (no <algo>/<env>_<id>/evaluations.npz below it)")
     return sorted(runs, key=lambda r: (r.label, r.env, r.seed, str(r.path)))
+
+
+def until(runs: list[Run], max_timesteps: int) -> list[Run]:
+    """
+    :param runs: runs
+    :param max_timesteps: the last env step kept
+    :return: the runs with their evaluations after ``max_timesteps`` dropped (rl_zoo3's ``--max-timesteps``), so that
+        runs trained for different budgets are compared at equal env steps; runs with no evaluation left are dropped
+    """
+    kept = []
+    for run in runs:
+        keep = run.timesteps <= max_timesteps
+        if keep.any():
+            kept.append(replace(run, timesteps=run.timesteps[keep], returns=run.returns[keep]))
+    return kept
 
 
 def group_runs(runs: list[Run]) -> dict[tuple[str, str], list[Run]]:

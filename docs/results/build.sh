@@ -7,7 +7,7 @@
 #   sb3-omnet sweep hopper_small -f SWEEPS/hopper_small --seeds 0, then without --seeds
 #   sb3-omnet sweep hopper_omnet_ablations -f SWEEPS/hopper_omnet_ablations -n 20000 --seeds 0
 #   sb3-omnet sweep hopper_ensembles -f SWEEPS/hopper_ensembles -n 20000 --seeds 0
-# docs/results/hopper_plateau (RESULTS section 5) came from single runs, not a sweep: the commands are in RESULTS.md
+# docs/results/hopper_plateau_2seeds (RESULTS section 5) came from single runs, not a sweep: the commands are in RESULTS.md
 # (the grid hopper_plateau runs the same experiments as a sweep).
 set -euo pipefail
 SWEEPS=${1:-sweeps}

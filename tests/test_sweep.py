@@ -1,5 +1,6 @@
 """sb3-omnet sweep: grid expansion, and real local Ray sweeps (idempotent, resumable, failures reported)."""
 
+import contextlib
 import json
 import os
 import signal
@@ -14,7 +15,7 @@ import yaml
 
 from sb3_omnet.sweeps.grid import GRIDS_DIR, GridError, expand, load_grid
 from sb3_omnet.sweeps.runner import grid_copies, save_grid
-from sb3_omnet.sweeps.trials import write_state
+from sb3_omnet.sweeps.trials import _alive, write_state
 
 
 def test_expand_grid_labels_folders_and_policy_kwargs():
@@ -143,7 +144,10 @@ def test_a_killed_sweep_continues_its_trial_from_the_checkpoint(tmp_path):
     while not list(run.glob("rl_model_replay_buffer_*_steps.pkl")) and time.time() < deadline:
         time.sleep(0.5)
     assert list(run.glob("rl_model_replay_buffer_*_steps.pkl")), "no checkpoint within 300 s"
-    os.killpg(process.pid, signal.SIGKILL)  # the driver and its local Ray: the trial's worker goes with them
+    worker = json.loads((run / "trial.json").read_text())["pid"]
+    os.killpg(process.pid, signal.SIGKILL)  # the driver and its local Ray
+    with contextlib.suppress(ProcessLookupError):  # Ray's worker may outlive its driver for a while: a crash takes both
+        os.kill(worker, signal.SIGKILL)
     process.wait()
     deadline = time.time() + 30
     while time.time() < deadline and "interrupted" not in _status(folder):
@@ -223,3 +227,12 @@ def test_a_trial_locked_by_a_live_process_is_left_alone_and_a_killed_holder_leav
     with pytest.raises(TrialRejected):  # the kernel released the dead process's lock
         run_trial(trial, tmp_path)
     assert "=== attempt 1" in (run / "train.log").read_text()
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").is_file(), reason="needs procfs")
+def test_a_trial_whose_process_is_a_zombie_is_not_alive():
+    child = subprocess.Popen([sys.executable, "-c", "pass"])
+    os.waitid(os.P_PID, child.pid, os.WEXITED | os.WNOWAIT)  # it has exited and is not reaped yet: a zombie
+    assert not _alive(child.pid)
+    child.wait()
+    assert _alive(os.getpid())

@@ -15,7 +15,7 @@ import yaml
 
 from sb3_omnet.sweeps.grid import GRIDS_DIR, GridError, expand, load_grid
 from sb3_omnet.sweeps.runner import grid_copies, save_grid
-from sb3_omnet.sweeps.trials import _alive, write_state
+from sb3_omnet.sweeps.trials import write_state
 
 
 def test_expand_grid_labels_folders_and_policy_kwargs():
@@ -230,9 +230,17 @@ def test_a_trial_locked_by_a_live_process_is_left_alone_and_a_killed_holder_leav
 
 
 @pytest.mark.skipif(not Path("/proc/self/stat").is_file(), reason="needs procfs")
-def test_a_trial_whose_process_is_a_zombie_is_not_alive():
+def test_a_running_trial_whose_process_is_a_zombie_is_interrupted(tmp_path):
+    import socket
+
+    from sb3_omnet.sweeps.grid import Trial
+    from sb3_omnet.sweeps.trials import trial_state
+
+    trial = Trial("omnet", "omnet", "Pendulum-v1", 0, 300, ("learning_starts:100",), ())
     child = subprocess.Popen([sys.executable, "-c", "pass"])
     os.waitid(os.P_PID, child.pid, os.WEXITED | os.WNOWAIT)  # it has exited and is not reaped yet: a zombie
-    assert not _alive(child.pid)
+    write_state(tmp_path / trial.name, status="running", host=socket.gethostname(), pid=child.pid, trial=trial.to_dict())
+    assert trial_state(tmp_path, trial) == "interrupted"
     child.wait()
-    assert _alive(os.getpid())
+    write_state(tmp_path / trial.name, status="running", host=socket.gethostname(), pid=os.getpid(), trial=trial.to_dict())
+    assert trial_state(tmp_path, trial) == "running"

@@ -15,6 +15,8 @@ from collections.abc import Callable
 import numpy as np
 import torch as th
 
+from benchmarks.machine import describe as describe_machine
+from benchmarks.machine import summary as machine_summary
 from benchmarks.train_step import build
 from sb3_omnet.common.ensemble_sac import EnsembleSAC
 
@@ -37,7 +39,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=9)
     parser.add_argument("--calls", type=int, default=50, help="loss + backward calls per repeat")
     args = parser.parse_args()
-    print(f"{args.env}, batch 256, {th.get_num_threads()} torch threads, torch {th.__version__}")
+    print(f"{args.env}, batch 256, on {machine_summary(describe_machine())}")
     print("| algorithm | eager ms | compiled ms | compiled / eager | compile time s |\n|---|---|---|---|---|")
     for algo in args.algos:
         model = build("sb3_omnet", algo, {}, args.env, 1000)

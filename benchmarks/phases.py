@@ -25,6 +25,8 @@ from pathlib import Path
 import torch as th
 from torch.profiler import ProfilerActivity, profile, record_function
 
+from benchmarks.machine import describe as describe_machine
+from benchmarks.machine import summary as machine_summary
 from benchmarks.train_step import ALL_ROWS, build, networks, run_name
 from sb3_omnet.common.profiling import PHASES
 
@@ -70,8 +72,8 @@ def measure(row: str, args: argparse.Namespace) -> dict:
 def table(command: str, args: argparse.Namespace, results: dict[str, dict]) -> str:
     rows = list(results)
     lines = [
-        f"`{command}`; {args.env}, batch {args.batch_size}, {networks(args)} networks, {th.get_num_threads()} torch threads, "
-        f"torch {th.__version__}; ms per gradient step = the phase's share of the profiled time inside train x the "
+        f"`{command}` on {machine_summary(describe_machine())}; {args.env}, batch {args.batch_size}, {networks(args)} "
+        "networks; ms per gradient step = the phase's share of the profiled time inside train x the "
         "unprofiled loop's ms per gradient step",
         "",
         "| phase | " + " | ".join(f"{row} ms | {row} share" for row in rows) + " |",
@@ -114,7 +116,7 @@ def main(argv: list[str] | None = None) -> None:
     out.mkdir(parents=True, exist_ok=True)
     name = run_name(args.env, args)
     (out / f"phases_{name}.md").write_text(text + "\n")
-    (out / f"phases_{name}.json").write_text(json.dumps({"command": command, "results": results}, indent=2))
+    (out / f"phases_{name}.json").write_text(json.dumps({"command": command, "hardware": describe_machine(), "results": results}, indent=2))
 
 
 if __name__ == "__main__":

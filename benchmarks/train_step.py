@@ -15,7 +15,6 @@ runs with other networks, batch sizes or thread counts than the defaults get the
 
 import argparse
 import json
-import platform
 import shlex
 import subprocess
 import sys
@@ -29,6 +28,8 @@ import torch as th
 from stable_baselines3.common.base_class import BaseAlgorithm
 from torch.utils.flop_counter import FlopCounterMode
 
+from benchmarks.machine import describe as describe_machine
+from benchmarks.machine import summary as machine_summary
 from sb3_omnet import ALGORITHMS
 
 REFERENCE, REDQ = "sb3 SAC(gradient_steps=20)", "redq"
@@ -314,10 +315,8 @@ def main(argv: list[str] | None = None) -> None:
             parser.error(f"--rows: unknown {', '.join(map(repr, unknown))}; the rows are {', '.join(map(repr, ALL_ROWS))}")
         rows = {row: spec for row, spec in ALL_ROWS.items() if row in {REFERENCE, REDQ, *args.rows}}
     command = "python -m benchmarks.train_step " + shlex.join(argv if argv is not None else sys.argv[1:])
-    gpu = f", {th.cuda.get_device_name()}" if args.device == "cuda" else ""
-    machine = (
-        f"{platform.processor() or platform.machine()}{gpu}, {th.get_num_threads()} torch threads, torch {th.__version__}"
-    )
+    hardware = describe_machine(args.device)
+    machine = machine_summary(hardware)
     if any(library == "sbx" for library, _, _ in rows.values()):
         import jax
 
@@ -340,6 +339,7 @@ def main(argv: list[str] | None = None) -> None:
         record = {
             "command": command,
             "machine": machine,
+            "hardware": hardware,
             "env": env_id,
             "batch_size": args.batch_size,
             "net_arch": args.net_arch or [256, 256],

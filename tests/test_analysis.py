@@ -150,6 +150,18 @@ def test_plot_command_writes_figures_and_the_tables_behind_them(tmp_path, capsys
     assert "| sac | Pendulum-v1 | 1000 | -1300.0 ± 0.0 |" in summary
     data = json.loads((tmp_path / "fig" / "summary.json").read_text())
     assert data["normalized_scores"]["omnet"]["raw"]["Pendulum-v1"] == -150.5
+    # given as an absolute path, the runs are named relative to the output folder: no machine's path in the files
+    assert summary.startswith("Runs: ../runs (4 runs)") and str(tmp_path) not in summary
+    assert "../runs/omnet/omnet/Pendulum-v1_1" in data["runs"] and str(tmp_path) not in json.dumps(data)
+
+
+def test_plot_names_a_relative_folder_as_given(tmp_path, monkeypatch):
+    _run(tmp_path / "runs", "omnet", "omnet", "Pendulum-v1", 0, [[-900, -900], [-150, -150]])
+    monkeypatch.chdir(tmp_path)
+    main(["plot", "runs", "-o", str(tmp_path / "results" / "fig"), "--last-steps", "1000", "--no-flops"])
+    assert (tmp_path / "results" / "fig" / "summary.md").read_text().startswith("Runs: runs (1 runs)")
+    data = json.loads((tmp_path / "results" / "fig" / "summary.json").read_text())
+    assert data["runs"] == ["runs/omnet/omnet/Pendulum-v1_1"]
 
 
 def test_plot_tabulates_the_value_bias_on_the_steps_every_seed_measured(tmp_path):
@@ -247,6 +259,12 @@ def test_maze_visitation_command(tmp_path):
     assert fractions["wide"]["30"]["fractions"] == [pytest.approx(23 / 900)] * 2  # walk steps 11..40: x cells 7..29
     assert fractions["narrow"]["30"]["mean"] == pytest.approx(1 / 900)
     assert data["success_rate"]["wide"]["per_seed"] == [[0.0, 1.0], [0.0, 1.0]]
+    # a run with too few steps is named relative to the output folder, not by its absolute path
+    _maze_run(tmp_path / "runs", "short", 0, walk[:15], learning_starts=10)
+    main(["maze-visitation", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), "--steps", "10", "30"])
+    text = (tmp_path / "fig" / "visitation.md").read_text()
+    assert "Skipped (fewer than 30 steps after the warm-up): ../runs/short/omnet/PointMaze2D-v0_1" in text
+    assert str(tmp_path) not in text
 
 
 def test_trajectories_command_draws_each_subnet_within_the_walls(tmp_path):
@@ -264,6 +282,7 @@ def test_trajectories_command_draws_each_subnet_within_the_walls(tmp_path):
     main(["trajectories", str(folder), "-o", str(tmp_path / "fig")])
     data = json.loads((tmp_path / "fig" / "trajectories.json").read_text())
     assert list(data) == ["0"] and np.allclose(data["0"]["paths"], paths)
+    assert data["0"]["checkpoint"] == "../omnet/PointMaze2D-v0_1/rl_model_0_steps.zip"  # relative to the output folder
     assert (tmp_path / "fig" / "trajectories.png").is_file()
 
 

@@ -31,7 +31,12 @@ def test_benchmark_writes_its_table_and_json(tmp_path):
         assert (isinstance(peak, float) and peak >= 0) if Path("/proc/self/clear_refs").exists() else peak is None
     # one critic network, however many subnets: less tensor memory than REDQ's ten critics
     assert results["omnet"]["model_tensors_mb"] < results["redq"]["model_tensors_mb"]
-    assert "| omnet |" in (tmp_path / "train_step_Pendulum-v1.md").read_text()
+    text = (tmp_path / "train_step_Pendulum-v1.md").read_text()
+    assert "| omnet |" in text
+    # the machine is named: the CPU model and its vector extension, in the header and the JSON
+    hardware = record["hardware"]
+    assert hardware["cpu"] and hardware["vector_extension"] and hardware["gpu"] is None
+    assert f"on {hardware['cpu']} ({hardware['vector_extension']})" in text.splitlines()[0]
 
 
 def test_benchmark_profiles_one_row(tmp_path):
@@ -110,6 +115,37 @@ def test_phases_of_a_short_run(tmp_path):
          "--profiled-calls", "2", "--out", str(tmp_path)],
         cwd=ROOT, check=True, capture_output=True, timeout=600,
     )  # fmt: skip
-    record = json.loads((tmp_path / "phases_Pendulum-v1.json").read_text())["results"]["omnet"]
+    written = json.loads((tmp_path / "phases_Pendulum-v1.json").read_text())
+    hardware = written["hardware"]
+    assert f"on {hardware['cpu']} ({hardware['vector_extension']})" in (tmp_path / "phases_Pendulum-v1.md").read_text()
+    record = written["results"]["omnet"]
     assert record["profiled_calls"] == 2 and record["ms_per_gradient_step"] > 0
     assert record["shares"]["critic backward"] > 0 and math.isclose(sum(record["shares"].values()), 1.0)
+
+
+XEON = """processor\t: 0
+vendor_id\t: GenuineIntel
+model name\t: Intel(R) Xeon(R) Platinum 8488C
+flags\t\t: fpu sse4_2 avx avx2 avx512f avx512bw
+"""
+EPYC = "processor\t: 0\nmodel name\t: AMD EPYC 7B13\nflags\t\t: fpu sse4_2 avx avx2\n"
+GRAVITON = "processor\t: 0\nBogoMIPS\t: 243.75\nFeatures\t: fp asimd sve sve2\nCPU implementer\t: 0x41\n"
+
+
+@pytest.mark.parametrize(
+    "cpuinfo, extension", [(XEON, "AVX-512"), (EPYC, "AVX2"), (GRAVITON, "SVE2"), ("processor : 0\nflags : fpu sse4_2\n", "SSE4.2")]
+)
+def test_the_widest_vector_extension_is_named(cpuinfo, extension):
+    from benchmarks.machine import vector_extension
+
+    assert vector_extension(cpuinfo) == extension
+
+
+def test_the_cpu_model_comes_from_cpuinfo_else_from_platform():
+    from benchmarks.machine import cpu_model, summary, vector_extension
+
+    assert cpu_model(XEON) == "Intel(R) Xeon(R) Platinum 8488C" and cpu_model(EPYC) == "AMD EPYC 7B13"
+    assert cpu_model("") != ""  # no /proc/cpuinfo (macOS): platform's name for it
+    assert vector_extension("").startswith("torch dispatch ")  # what torch's kernels use
+    line = summary({"cpu": "AMD EPYC 7B13", "vector_extension": "AVX2", "gpu": "NVIDIA H100", "torch_threads": 1, "torch": "2.13"})
+    assert line == "AMD EPYC 7B13 (AVX2), NVIDIA H100, 1 torch threads, torch 2.13"

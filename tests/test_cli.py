@@ -121,6 +121,10 @@ def test_diagnose_reports_each_checkpoint_on_its_replay_buffer(trained, tmp_path
     both = [str(run), str(run), "--labels", "a", "b", "--steps", "400", "--n", "8", "-o", str(tmp_path)]
     two = cli("diagnose", *both, cwd=trained)
     assert "| 400 | a |" in two.stdout and "| 400 | b |" in two.stdout
+    # without --labels a run is named as given (relative), or relative to the output folder (absolute)
+    cli("diagnose", str(run), "logs/omnet/Pendulum-v1_1", "--steps", "400", "--n", "8", "-o", str(tmp_path / "d"), cwd=trained)
+    labels = list(json.loads((tmp_path / "d" / "diagnostics.json").read_text()))
+    assert labels == [os.path.relpath(run, tmp_path / "d"), "logs/omnet/Pendulum-v1_1"]
     failed = cli("diagnose", str(run), str(run), "--algo", "omnet", "sac20", "omnet", cwd=trained, check=False)
     assert failed.returncode == 2 and "--algo: give one value per run (2)" in failed.stderr
 

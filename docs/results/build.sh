@@ -14,7 +14,8 @@ SWEEPS=${1:-sweeps}
 OUT=$(dirname "$0")
 for sweep in pendulum_sanity maze hopper_small hopper_omnet_ablations hopper_ensembles; do
   mkdir -p "$OUT/$sweep"
-  sb3-omnet sweep-status "$SWEEPS/$sweep" > "$OUT/$sweep/status.txt" 2>&1 || true
+  # sweep-status names the folder as given: from the sweeps' parent, so that no machine's absolute path is committed
+  (cd "$SWEEPS/.." && sb3-omnet sweep-status "$(basename "$SWEEPS")/$sweep") > "$OUT/$sweep/status.txt" 2>&1 || true
 done
 sb3-omnet plot "$SWEEPS/pendulum_sanity" -o "$OUT/pendulum_sanity" --last-steps 2500 --steps 2500 5000
 sb3-omnet plot "$SWEEPS/maze" -o "$OUT/maze" --last-steps 1000 --no-flops

@@ -5,6 +5,7 @@ numbers behind them from run folders. Each writes PNG and PDF figures, a markdow
 
 import argparse
 import json
+import os
 from pathlib import Path
 from typing import Any
 
@@ -32,6 +33,18 @@ def _runs(folder: str, labels: list[str] | None, env: str | None = None) -> list
         if not runs:
             raise CommandError(f"{folder}: no {env} runs")
     return runs
+
+
+def shown(path: str | Path, out: Path) -> str:
+    """
+    A path as the files written into ``out`` name it: as given when relative, relative to ``out`` when absolute, so
+    that a results folder committed or sent elsewhere names no machine's absolute path.
+
+    :param path: a path from the command line, or found under one
+    :param out: the output folder
+    """
+    path = Path(path)
+    return os.path.relpath(path, out.absolute()) if path.is_absolute() else str(path)
 
 
 def _write(out: Path, name: str, markdown: str, data: dict[str, Any]) -> None:
@@ -92,7 +105,7 @@ def plot(argv: list[str]) -> None:
     bias_curves = figures.value_bias_curves(runs, args.max_timesteps)
     written += figures.plot_value_bias(bias_curves, out) or []
     sections = [
-        f"Runs: {args.folder} ({len(runs)} runs)" + _budget_line(found, args.max_timesteps),
+        f"Runs: {shown(args.folder, out)} ({len(runs)} runs)" + _budget_line(found, args.max_timesteps),
         figures.scores_markdown(table, args.last_steps, flops or None),
         "Evaluation returns:",
         figures.returns_markdown(groups, args.steps),
@@ -106,7 +119,7 @@ def plot(argv: list[str]) -> None:
     markdown = "\n\n".join(sections + ([bias] if bias else []))
     if curves is None:
         markdown += "\n\nThe normalized score is not defined here (a best average return <= 0): no normalized-score curves."
-    data = {"normalized_scores": table, "flops_vs_redq": flops, "rliable": stats, "runs": [str(r.path) for r in runs]}
+    data = {"normalized_scores": table, "flops_vs_redq": flops, "rliable": stats, "runs": [shown(r.path, out) for r in runs]}
     _write(out, "summary", markdown, data)
     print(markdown)
     print(f"wrote {', '.join(str(p) for p in written)} and {out / 'summary.md'}, {out / 'summary.json'}")
@@ -216,7 +229,7 @@ def maze_visitation(argv: list[str]) -> None:
     if skipped:
         lines += [
             "",
-            f"Skipped (fewer than {max(args.steps)} steps after the warm-up): {', '.join(str(r.path) for r in skipped)}",
+            f"Skipped (fewer than {max(args.steps)} steps after the warm-up): {', '.join(shown(r.path, out) for r in skipped)}",
         ]
     markdown = "\n".join(lines)
     data = {label: {str(k): {key: e[key] for key in ("fractions", "mean", "std", "seeds")} for k, e in per_k.items()}
@@ -255,13 +268,13 @@ def trajectories(argv: list[str]) -> None:
         chosen = sorted({min(updates, key=lambda u: abs(u - wanted)) for wanted in args.grad_steps})
     else:
         chosen = sorted({updates[int(i)] for i in np.linspace(0, len(updates) - 1, min(4, len(updates)))})
+    out = Path(args.out or run / "figures")
     panels, data = [], {}
     for grad_steps in chosen:
         path, model = by_updates[grad_steps]
         paths = maze_maps.subnet_paths(model)
         panels.append((f"{grad_steps} gradient steps\n(env step {model.num_timesteps})", paths))
-        data[str(grad_steps)] = {"checkpoint": str(path), "env_step": int(model.num_timesteps), "paths": paths.tolist()}
-    out = Path(args.out or run / "figures")
+        data[str(grad_steps)] = {"checkpoint": shown(path, out), "env_step": int(model.num_timesteps), "paths": paths.tolist()}
     written = maze_maps.plot_trajectories(panels, out)
     ends = ["| gradient steps | env step | subnets at the goal | final positions |", "|---|---|---|---|"]
     from sb3_omnet.envs.maze import GOAL, GOAL_RADIUS
@@ -290,11 +303,13 @@ def _checkpoint_runs_parser(prog: str, description: str, what: str) -> argparse.
     return parser
 
 
-def _checkpoint_runs(args: argparse.Namespace) -> list[tuple[Path, str, str]]:
-    """:return: (run folder, algorithm name, label) of each run of a :func:`_checkpoint_runs_parser` command"""
+def _checkpoint_runs(args: argparse.Namespace) -> tuple[list[tuple[Path, str, str]], Path]:
+    """:return: (run folder, algorithm name, label) of each run of a :func:`_checkpoint_runs_parser` command, and the
+    output folder"""
     runs = [Path(run) for run in args.runs]
+    out = Path(args.out or runs[0] / "figures")
     algos = args.algo or [run.parent.name for run in runs]
-    labels = args.labels or args.runs
+    labels = args.labels or [shown(run, out) for run in runs]
     if len(algos) == 1:
         algos = algos * len(runs)
     for name, values in (("--algo", algos), ("--labels", labels)):
@@ -302,7 +317,7 @@ def _checkpoint_runs(args: argparse.Namespace) -> list[tuple[Path, str, str]]:
             raise CommandError(f"{name}: give one value per run ({len(runs)}), or none")
     if args.out is None and len(runs) > 1:
         raise CommandError("-o is needed with several runs")
-    return list(zip(runs, algos, labels))
+    return list(zip(runs, algos, labels)), out
 
 
 def diagnose(argv: list[str]) -> None:
@@ -316,7 +331,7 @@ def diagnose(argv: list[str]) -> None:
     )
     parser.add_argument("--n", type=int, default=2560, help="observations per checkpoint (default: 2560)")
     args = parser.parse_args(argv)
-    runs = _checkpoint_runs(args)
+    runs, out = _checkpoint_runs(args)
     if args.n < 2:
         raise CommandError(f"--n={args.n} is not allowed: use an int >= 2")
     results = {}
@@ -330,7 +345,7 @@ def diagnose(argv: list[str]) -> None:
             raise CommandError(str(error)) from None
     table = diagnostics.markdown_table(results)
     data = {label: {str(step): values for step, values in by_step.items()} for label, by_step in results.items()}
-    _write(Path(args.out or runs[0][0] / "figures"), "diagnostics", table, data)
+    _write(out, "diagnostics", table, data)
     print(table)
 
 
@@ -347,7 +362,7 @@ def value_bias(argv: list[str]) -> None:
     parser.add_argument("--keep-first", type=int, default=350, help="states kept from the start of each episode (REDQ: ~350)")
     parser.add_argument("--overwrite", action="store_true", help="replace a run's value_bias.npz")
     args = parser.parse_args(argv)
-    runs = _checkpoint_runs(args)
+    runs, out = _checkpoint_runs(args)
     for name in ("n_pairs", "keep_first"):
         if getattr(args, name) < 1:
             raise CommandError(f"--{name.replace('_', '-')}={getattr(args, name)} is not allowed: use an int >= 1")
@@ -366,5 +381,5 @@ def value_bias(argv: list[str]) -> None:
         np.savez(path, **results[label])  # type: ignore[arg-type]
     table = checkpoint_bias.markdown_table(results)
     data = {label: {key: values.tolist() for key, values in arrays.items()} for label, arrays in results.items()}
-    _write(Path(args.out or runs[0][0] / "figures"), "value_bias", table, data)
+    _write(out, "value_bias", table, data)
     print(table)

@@ -116,7 +116,8 @@ def main(argv: list[str] | None = None) -> None:
     out.mkdir(parents=True, exist_ok=True)
     name = run_name(args.env, args)
     (out / f"phases_{name}.md").write_text(text + "\n")
-    (out / f"phases_{name}.json").write_text(json.dumps({"command": command, "hardware": describe_machine(), "results": results}, indent=2))
+    record = {"command": command, "hardware": describe_machine(), "results": results}
+    (out / f"phases_{name}.json").write_text(json.dumps(record, indent=2))
 
 
 if __name__ == "__main__":

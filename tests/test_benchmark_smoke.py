@@ -132,9 +132,10 @@ EPYC = "processor\t: 0\nmodel name\t: AMD EPYC 7B13\nflags\t\t: fpu sse4_2 avx a
 GRAVITON = "processor\t: 0\nBogoMIPS\t: 243.75\nFeatures\t: fp asimd sve sve2\nCPU implementer\t: 0x41\n"
 
 
-@pytest.mark.parametrize(
-    "cpuinfo, extension", [(XEON, "AVX-512"), (EPYC, "AVX2"), (GRAVITON, "SVE2"), ("processor : 0\nflags : fpu sse4_2\n", "SSE4.2")]
-)
+SSE = "processor : 0\nflags : fpu sse4_2\n"
+
+
+@pytest.mark.parametrize("cpuinfo, extension", [(XEON, "AVX-512"), (EPYC, "AVX2"), (GRAVITON, "SVE2"), (SSE, "SSE4.2")])
 def test_the_widest_vector_extension_is_named(cpuinfo, extension):
     from benchmarks.machine import vector_extension
 
@@ -147,5 +148,6 @@ def test_the_cpu_model_comes_from_cpuinfo_else_from_platform():
     assert cpu_model(XEON) == "Intel(R) Xeon(R) Platinum 8488C" and cpu_model(EPYC) == "AMD EPYC 7B13"
     assert cpu_model("") != ""  # no /proc/cpuinfo (macOS): platform's name for it
     assert vector_extension("").startswith("torch dispatch ")  # what torch's kernels use
-    line = summary({"cpu": "AMD EPYC 7B13", "vector_extension": "AVX2", "gpu": "NVIDIA H100", "torch_threads": 1, "torch": "2.13"})
+    machine = {"cpu": "AMD EPYC 7B13", "vector_extension": "AVX2", "gpu": "NVIDIA H100", "torch_threads": 1, "torch": "2.13"}
+    line = summary(machine)
     assert line == "AMD EPYC 7B13 (AVX2), NVIDIA H100, 1 torch threads, torch 2.13"

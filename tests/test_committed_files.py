@@ -21,7 +21,10 @@ def test_the_pattern_finds_machine_paths_and_nothing_else():
         "/home/me/x.zip",
         "/tmp/exp",
     ]
-    assert MACHINE_PATH.findall("see https://github.com/home/x, runs/p4_plot, ../runs/p4, /proc/cpuinfo, GET /data/plugin/custom_scalars") == []
+    not_machine_paths = (
+        "see https://github.com/home/x, runs/p4_plot, ../runs/p4, /proc/cpuinfo, GET /data/plugin/custom_scalars"
+    )
+    assert MACHINE_PATH.findall(not_machine_paths) == []
 
 
 @pytest.mark.parametrize("path", _shipped(), ids=lambda p: str(p.relative_to(ROOT)))

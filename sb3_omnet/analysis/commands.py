@@ -229,7 +229,8 @@ def maze_visitation(argv: list[str]) -> None:
     if skipped:
         lines += [
             "",
-            f"Skipped (fewer than {max(args.steps)} steps after the warm-up): {', '.join(shown(r.path, out) for r in skipped)}",
+            f"Skipped (fewer than {max(args.steps)} steps after the warm-up): "
+            + ", ".join(shown(r.path, out) for r in skipped),
         ]
     markdown = "\n".join(lines)
     data = {label: {str(k): {key: e[key] for key in ("fractions", "mean", "std", "seeds")} for k, e in per_k.items()}

@@ -28,6 +28,7 @@ def test_python_users_get_the_grouped_dashboard_with_their_curves(tmp_path):
     while not _get(url + "data/runs") and time.monotonic() < deadline:
         time.sleep(0.5)
     (run,) = _get(url + "data/runs")
+    assert run == "OMNetSAC_1"  # named after the algorithm, not SAC's "SAC_1"
     layout = _get(url + "data/plugin/custom_scalars/layout")
     assert [c["title"] for c in layout["category"]] == list(LAYOUT)
     charts = {chart["title"]: chart["multiline"]["tag"] for c in layout["category"] for chart in c["chart"]}

@@ -406,6 +406,19 @@ class EnsembleSAC(SAC):
         if not isinstance(self.replay_buffer, ReplayBuffer):
             raise CheckpointError(f"{path}: holds a {type(self.replay_buffer).__name__}, not a replay buffer")
 
+    def learn(
+        self,
+        total_timesteps: int,
+        callback: MaybeCallback = None,
+        log_interval: int = 4,
+        tb_log_name: str | None = None,
+        reset_num_timesteps: bool = True,
+        progress_bar: bool = False,
+    ) -> "EnsembleSAC":
+        """SB3's ``learn``; the TensorBoard run is named after the algorithm (``OMNetSAC_1``, not SAC's ``SAC_1``)."""
+        name = type(self).__name__ if tb_log_name is None else tb_log_name
+        return super().learn(total_timesteps, callback, log_interval, name, reset_num_timesteps, progress_bar)
+
     def _init_callback(self, callback: MaybeCallback, progress_bar: bool = False) -> BaseCallback:
         # the TensorBoard dashboard for every run that logs to TensorBoard, not only the command line's
         callbacks = callback_list(callback)

@@ -4,7 +4,8 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.logger import TensorBoardOutputFormat
 from tensorboard.compat.proto.event_pb2 import Event, SessionLog
 
-# category -> chart -> ["Multiline", [tag regexes]] (TensorBoard's custom_scalars plugin format)
+# category -> chart -> ["Multiline", [tag regexes]] (TensorBoard's custom_scalars plugin format); the curves of one
+# chart share a unit, so that one axis reads them all
 LAYOUT: dict[str, dict[str, list]] = {
     "Returns": {
         "train episode return": ["Multiline", [r"rollout/ep_rew_mean"]],
@@ -14,15 +15,18 @@ LAYOUT: dict[str, dict[str, list]] = {
     "Losses": {
         "critic loss": ["Multiline", [r"train/critic_loss"]],
         "actor loss": ["Multiline", [r"train/actor_loss"]],
-        "entropy coefficient": ["Multiline", [r"train/ent_coef", r"train/ent_coef_loss"]],
+        "entropy coefficient": ["Multiline", [r"train/ent_coef$"]],
+        "entropy coefficient loss": ["Multiline", [r"train/ent_coef_loss"]],
     },
     "Value estimation": {
         "Q spread across critics / subnets": ["Multiline", [r"train/q_std"]],
-        "Q bias": ["Multiline", [r"bias/.*"]],
+        "Q bias (Q - G) and the soft return G": ["Multiline", [r"bias/mean$", r"bias/mc_return"]],
+        "normalized Q bias (Q - G) / |mean G|": ["Multiline", [r"bias/normalized_.*"]],
     },
     "Policy": {
         "policy entropy and its target": ["Multiline", [r"train/entropy", r"train/target_entropy"]],
-        "action std and saturated fraction": ["Multiline", [r"train/action_std", r"train/saturated_actions"]],
+        "action std": ["Multiline", [r"train/action_std"]],
+        "saturated fraction of actions": ["Multiline", [r"train/saturated_actions"]],
         "action-gradient of the Q the actor maximises": ["Multiline", [r"train/q_grad_norm"]],
         "agreement of the members' action-gradients": ["Multiline", [r"train/q_grad_ratio", r"train/q_grad_cosine"]],
     },

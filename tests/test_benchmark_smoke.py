@@ -151,3 +151,16 @@ def test_the_cpu_model_comes_from_cpuinfo_else_from_platform():
     machine = {"cpu": "AMD EPYC 7B13", "vector_extension": "AVX2", "gpu": "NVIDIA H100", "torch_threads": 1, "torch": "2.13"}
     line = summary(machine)
     assert line == "AMD EPYC 7B13 (AVX2), NVIDIA H100, 1 torch threads, torch 2.13"
+
+
+def test_before_after_compares_a_commit_with_the_working_tree_in_one_process():
+    result = subprocess.run(
+        [sys.executable, "-m", "benchmarks.before_after", "HEAD", "--algos", "omnet", "--env", "Pendulum-v1", "--rounds", "2"],
+        cwd=ROOT, capture_output=True, text=True, timeout=600,
+    )  # fmt: skip
+    if result.returncode and "not a git repository" in result.stderr:
+        pytest.skip("not a git checkout")
+    assert result.returncode == 0, result.stderr
+    (row,) = [line for line in result.stdout.splitlines() if line.startswith("| omnet |")]
+    before, after, ratio = (float(cell) for cell in row.split("|")[3:6])
+    assert before > 0 and after > 0 and ratio == pytest.approx(after / before, abs=0.01)

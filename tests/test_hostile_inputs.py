@@ -110,6 +110,10 @@ def test_hostile_configurations_train_or_raise_value_error(data, algo, observati
         assert str(error), "a documented error names the problem"
         event("rejected with ValueError")
         return
+    except AssertionError as error:  # an action space SAC cannot use: SB3's own supported_action_spaces check
+        assert not isinstance(action_space, gym.spaces.Box) and "as action spaces but" in str(error), error
+        event("rejected by SB3's action space check")
+        return
     except TypeError as error:  # an argument name the algorithm does not have: Python's own error
         assert "unexpected keyword argument" in str(error), error
         event("rejected with TypeError (unknown argument)")

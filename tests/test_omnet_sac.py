@@ -226,7 +226,7 @@ def test_rollout_action_comes_from_the_env_subnet():
     model.actor.acting.rollout = th.tensor([2])
     with model.actor.acting.rollouts():
         action = model.actor(obs, deterministic=True)
-    mean, _ = model.actor.dist_params(obs, th.tensor([2]))
+    mean, _, _ = model.actor.dist_params(obs, th.tensor([2]))
     th.testing.assert_close(action, th.tanh(mean[0]))
 
 
@@ -241,7 +241,7 @@ def test_deterministic_mean_predict_draws_no_random_numbers():
 def test_deterministic_predict_modes():
     model = small_model()
     obs = np.random.default_rng(0).uniform(-1, 1, (4, 3)).astype(np.float32)
-    mean, _ = model.actor.dist_params(th.as_tensor(obs), None)
+    mean, _, _ = model.actor.dist_params(th.as_tensor(obs), None)
     per_subnet = th.tanh(mean).detach().numpy() * 2.0  # Pendulum actions are in [-2, 2]
     action, _ = model.predict(obs, deterministic=True)  # default: mean over subnets
     np.testing.assert_allclose(action, per_subnet.mean(axis=0), rtol=1e-5, atol=1e-6)
@@ -340,7 +340,9 @@ def test_learn_logs_subnet_statistics(tmp_path):
         (dict(subnet_actor="yes"), "subnet_actor='yes'"),
         (dict(eval_subnets="best"), "eval_subnets='best'"),
         (dict(net_arch=[64, -1]), "net_arch"),
-        (dict(use_sde=True), "use_sde=True"),
+        (dict(use_sde=True), "policy_kwargs use_sde=True is not allowed: pass use_sde to the algorithm"),
+        (dict(clip_mean=-1.0), "clip_mean=-1.0"),
+        (dict(full_std="no"), "full_std='no'"),
         (dict(bogus=1), "bogus"),
         (dict(n_critics=2), "n_critics=2"),
     ],
@@ -351,7 +353,7 @@ def test_bad_policy_kwargs_raise_value_error(policy_kwargs, match):
 
 
 def test_bad_spaces_raise_value_error():
-    with pytest.raises(ValueError, match="action_space=Discrete"):
+    with pytest.raises(AssertionError, match="as action spaces but Discrete"):  # SB3's supported_action_spaces check
         OMNetSAC("OMNetSACPolicy", "CartPole-v1")
 
     class DictObs(gym.Env):
@@ -377,7 +379,9 @@ def test_bad_spaces_raise_value_error():
     [
         (dict(n_target_subnets=6), "n_target_subnets=6 is not allowed: the critic has 5 subnets"),
         (dict(n_target_subnets=0), "n_target_subnets=0"),
-        (dict(gradient_steps=0), "gradient_steps=0"),
+        (dict(gradient_steps=-2), "gradient_steps=-2"),
+        (dict(sde_sample_freq=-2), "sde_sample_freq=-2"),
+        (dict(use_sde="yes"), "use_sde='yes'"),
         (dict(policy_delay=0), "policy_delay=0"),
         (dict(tau=1.5), "tau=1.5"),
         (dict(batch_size=0), "batch_size=0"),

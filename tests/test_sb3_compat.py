@@ -17,6 +17,7 @@ from stable_baselines3.common.callbacks import (
     StopTrainingOnNoModelImprovement,
     StopTrainingOnRewardThreshold,
 )
+from stable_baselines3.common.distributions import StateDependentNoiseDistribution
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.envs import BitFlippingEnv, FakeImageEnv, SimpleMultiObsEnv
 from stable_baselines3.common.evaluation import evaluate_policy
@@ -211,17 +212,115 @@ def test_sb3_callbacks(name, tmp_path):
 
 
 @pytest.mark.parametrize("name", sorted(OURS))
-def test_gsde_refused_with_the_reason(name):
-    for kwargs in (dict(use_sde=True), dict(policy_kwargs=dict(use_sde=True))):
-        with pytest.raises(ValueError, match="use_sde=True is not allowed: gSDE is not supported"):
-            OURS[name]("MlpPolicy", "Pendulum-v1", **kwargs)
-    with pytest.raises(ValueError, match="log_std_init=-2 is not supported: it configures gSDE"):
-        OURS[name]("MlpPolicy", "Pendulum-v1", policy_kwargs=dict(log_std_init=-2))
-    # SB3 ignores these without gSDE; so do we
-    model = OURS[name](
-        "MlpPolicy", "Pendulum-v1", sde_sample_freq=4, use_sde_at_warmup=True, policy_kwargs=dict(use_expln=False)
-    )
-    assert not model.use_sde
+@pytest.mark.parametrize("policy,make_env", [("MlpPolicy", lambda: gym.make("Pendulum-v1")), ("CnnPolicy", image_env)])
+def test_gsde_trains_saves_and_loads(name, policy, make_env, tmp_path):
+    """SB3's save/load test with use_sde=True: its settings, the log-std parameter and the predictions survive a load."""
+    cls = OURS[name]
+    sde = dict(use_sde=True, sde_sample_freq=4, use_sde_at_warmup=True)
+    model = tiny(cls, policy, make_env(), policy_kwargs=dict(log_std_init=-2.0, full_std=False, use_expln=True), **sde)
+    actor = model.actor
+    assert isinstance(actor.action_dist, StateDependentNoiseDistribution) and actor.action_dist.use_expln
+    # one std per latent feature (full_std=False), learned by the actor's optimizer, from log_std_init
+    assert actor.log_std.shape == (16, 1) and th.all(actor.log_std == -2.0)
+    assert any(p is actor.log_std for g in actor.optimizer.param_groups for p in g["params"])
+    model.learn(60)
+    assert not th.all(actor.log_std == -2.0)  # the actor updates trained it
+    obs = np.stack([model.observation_space.sample() for _ in range(3)])
+    actions, _ = model.predict(obs, deterministic=True)
+    model.save(tmp_path / "model")
+    loaded = cls.load(tmp_path / "model", env=make_env())
+    assert loaded.use_sde and loaded.sde_sample_freq == 4 and loaded.use_sde_at_warmup
+    assert (loaded.actor.full_std, loaded.actor.use_expln, loaded.actor.log_std_init) == (False, True, -2.0)
+    _assert_same_state(model.policy.state_dict(), loaded.policy.state_dict())
+    np.testing.assert_array_equal(loaded.predict(obs, deterministic=True)[0], actions)
+    loaded.learn(4, reset_num_timesteps=False)
+
+
+@pytest.mark.parametrize("name", sorted(OURS))
+def test_gsde_noise_is_a_function_of_the_state_until_it_is_resampled(name):
+    """gSDE's defining property: with one exploration matrix, the same state gets the same noisy action."""
+    model = tiny(OURS[name], use_sde=True)
+    obs = th.as_tensor(np.random.default_rng(0).uniform(-1, 1, (6, 3)), dtype=th.float32)
+    subnet = [0] if model.actor.has_subnets else None
+    with th.no_grad():
+        model.actor.reset_noise()
+        first, _ = model.actor.action_log_prob(obs, subnet)
+        again, _ = model.actor.action_log_prob(obs, subnet)
+        model.actor.reset_noise()
+        resampled, _ = model.actor.action_log_prob(obs, subnet)
+        deterministic = model.actor(obs, deterministic=True)
+    th.testing.assert_close(first, again, rtol=0, atol=0)
+    assert not th.allclose(first, resampled)
+    assert len({tuple(a) for a in first.round(decimals=5).tolist()}) == 6  # the noise differs from state to state
+    assert not th.allclose(first, deterministic)
+
+
+@pytest.mark.parametrize("name", sorted(OURS))
+def test_gsde_draws_a_fresh_exploration_matrix_at_every_gradient_step(name, monkeypatch):
+    """As SB3's SAC: reset_noise() before each gradient step's actions (the TD target's a' and the actor's)."""
+    model = tiny(OURS[name], use_sde=True)
+    model.learn(40)
+    drawn = []
+    reset_noise = model.actor.reset_noise
+    monkeypatch.setattr(model.actor, "reset_noise", lambda batch_size=1: drawn.append(batch_size) or reset_noise(batch_size))
+    model.train(3, 8)
+    assert drawn == [1, 1, 1]
+
+
+@pytest.mark.parametrize("name", sorted(OURS))
+def test_without_gsde_the_actor_has_no_log_std_parameter(name):
+    from sb3_omnet.presets import paper_hyperparams
+
+    assert "use_sde" not in paper_hyperparams(name, "Hopper-v4")  # the paper's setting: SAC's squashed Gaussian
+    model = tiny(OURS[name])
+    assert not model.use_sde and not hasattr(model.actor, "log_std")
+    with pytest.raises(ValueError, match="only available with gSDE"):
+        model.actor.reset_noise()
+
+
+@pytest.mark.parametrize("name", sorted(OURS))
+def test_gradient_steps_zero_collects_experience_without_training(name):
+    model = tiny(OURS[name], gradient_steps=0)
+    before = {k: v.clone() for k, v in model.policy.state_dict().items()}
+    model.learn(60)
+    assert model.replay_buffer.size() == 60 and model._n_updates == 0
+    _assert_same_state(before, model.policy.state_dict())
+    model.train(0, 8)  # a direct call with nothing to do
+    assert model._n_updates == 0
+
+
+@pytest.mark.parametrize("name", sorted(OURS))
+def test_an_unsupported_action_space_is_refused_as_sb3_refuses_it(name):
+    with pytest.raises(AssertionError, match=r"only supports .*Box.* as action spaces but Discrete\(2\) was provided"):
+        OURS[name]("MlpPolicy", "CartPole-v1")
+
+
+@pytest.mark.parametrize("name", sorted(OURS))
+def test_a_shared_features_extractor_changes_at_actor_updates_only(name):
+    """
+    SB3's tests expect one train(gradient_steps=1) to change every critic parameter, the features extractor it shares
+    with the actor included. Here the actor's loss trains that extractor (as in SB3's SAC), at actor updates only:
+    once every policy_delay gradient steps.
+    """
+    kwargs = dict(policy_kwargs=dict(share_features_extractor=True), policy_delay=2)
+    model = tiny(OURS[name], "CnnPolicy", image_env(), **kwargs)
+    model.learn(30)  # the warm-up: a buffer, no update yet
+    assert model._n_updates == 0
+    extractor = list(model.actor.features_extractor.parameters())
+    q_net = list(model.critic.q_net.parameters())
+
+    def snapshot(params):
+        return [p.detach().clone() for p in params]
+
+    def changed(before, params):
+        return all(not th.equal(b, p) for b, p in zip(before, params))
+
+    features, q = snapshot(extractor), snapshot(q_net)
+    model.train(1, 8)  # gradient step 1: a critic update, no actor update (1 % 2 != 0)
+    assert changed(q, q_net)
+    assert all(th.equal(b, p) for b, p in zip(features, extractor))
+    model.train(1, 8)  # gradient step 2: the actor update trains the shared extractor
+    assert changed(features, extractor)
 
 
 def test_sb3_sac_policy_class_refused_with_the_reason():

@@ -128,7 +128,7 @@ def subnet_paths(model: Any, max_steps: int = 50) -> np.ndarray:
     members = th.arange(n_paths, device=model.device) if actor.has_subnets else None
     for _ in range(max_steps):
         obs = th.as_tensor(positions, device=model.device)
-        mean, _ = actor.dist_params(obs, members)  # (1, K, action_dim): subnet k acts on env k
+        mean, _, _ = actor.dist_params(obs, members)  # (1, K, action_dim): subnet k acts on env k
         actions = th.tanh(mean[0]).cpu().numpy()
         for k, env in enumerate(envs):
             if not done[k]:

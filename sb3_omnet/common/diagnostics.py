@@ -8,7 +8,7 @@ computes the same numbers afterwards from a run's checkpoints.
 """
 
 import torch as th
-from stable_baselines3.common.distributions import SquashedDiagGaussianDistribution
+from stable_baselines3.common.distributions import SquashedDiagGaussianDistribution, StateDependentNoiseDistribution
 from stable_baselines3.common.type_aliases import PyTorchObs
 from torch.nn import functional as F
 
@@ -18,12 +18,15 @@ from sb3_omnet.common.policies import EnsembleCritic
 SATURATION = 0.99
 
 
-def policy_stats(log_prob: th.Tensor, action_dist: SquashedDiagGaussianDistribution) -> dict[str, th.Tensor]:
+def policy_stats(
+    log_prob: th.Tensor, action_dist: SquashedDiagGaussianDistribution | StateDependentNoiseDistribution
+) -> dict[str, th.Tensor]:
     """
     Statistics of the actions the actor update just sampled.
 
     :param log_prob: log-probabilities of the sampled (squashed) actions, shape ``(B,)``
-    :param action_dist: the distribution that sampled them (it holds the Gaussian before the squashing)
+    :param action_dist: the distribution that sampled them (it holds the Gaussian before the squashing; with gSDE,
+        the Gaussian whose std is the state-dependent noise's)
     :return: ``entropy`` (``-mean log pi``, the quantity the entropy coefficient drives towards the target),
         ``action_std`` (mean std of the Gaussian before the tanh) and ``saturated_actions`` (the fraction of
         action dimensions with ``|tanh(mu)| > 0.99``)

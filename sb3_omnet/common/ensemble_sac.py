@@ -201,7 +201,8 @@ class EnsembleSAC(SAC):
     :param tau: Polyak coefficient of the target critic, updated after every critic update
     :param gamma: discount factor
     :param train_freq: update the model every ``train_freq`` env steps (SB3 semantics)
-    :param gradient_steps: critic updates per ``train_freq`` (the replay ratio; -1: one per env step collected)
+    :param gradient_steps: critic updates per ``train_freq`` (the replay ratio; -1: one per env step collected; 0:
+        collect experience without training, as in SB3)
     :param policy_delay: one actor and entropy-coefficient update per ``policy_delay`` critic updates
     :param n_updated_members: members trained by each critic update (``None``: all)
     :param n_target_members: the TD target is the min over this many distinct random members (``None``: all)
@@ -228,10 +229,13 @@ class EnsembleSAC(SAC):
     :param ent_coef: entropy coefficient, ``"auto"`` (learned, from 1.0), ``"auto_<init>"`` or a float
     :param target_update_interval: update the target critic every this many critic updates
     :param target_entropy: target entropy of the learned coefficient (``"auto"``: ``-action_dim``)
-    :param use_sde: SB3 SAC's gSDE exploration: not supported (False only; these algorithms use SAC's squashed
-        Gaussian), accepted so that SB3 code passing it keeps working
-    :param sde_sample_freq: SB3 SAC's gSDE noise resampling frequency, unused without gSDE (as in SB3)
-    :param use_sde_at_warmup: SB3 SAC's gSDE during warm-up, unused without gSDE (as in SB3)
+    :param use_sde: generalized state-dependent exploration (SB3 SAC's gSDE) instead of SAC's independent Gaussian
+        noise: the noise is a linear function of the acting (sub)network's latent features (docs/core.md); a fresh
+        exploration matrix at every gradient step, as SB3's SAC draws it
+    :param sde_sample_freq: gSDE: draw new exploration matrices every this many env steps in rollouts (-1: only at the
+        start of each rollout, as in SB3)
+    :param use_sde_at_warmup: gSDE: explore with the (untrained) gSDE policy instead of uniform actions during the
+        warm-up
     :param stats_window_size: episodes averaged in the rollout logs
     :param tensorboard_log: TensorBoard log folder (``None``: no TensorBoard)
     :param policy_kwargs: keyword arguments of the policy
@@ -298,7 +302,9 @@ class EnsembleSAC(SAC):
         check_algorithm_args(locals())
         if isinstance(env, str):
             env = gym.make(env)
-        if env is not None:  # SB3 would assert on some of these; say what is wrong with a ValueError instead
+        # SB3 would assert on some of these; say what is wrong with a ValueError instead. A space that is not a Box
+        # is refused by SB3's own check of supported_action_spaces (its AssertionError, which SB3 code expects)
+        if env is not None and isinstance(env.action_space, spaces.Box):
             check_spaces(type(self).__name__, env.observation_space, env.action_space)
         OffPolicyAlgorithm.__init__(
             self,
@@ -323,10 +329,11 @@ class EnsembleSAC(SAC):
             verbose=verbose,
             device=device,
             seed=seed,
-            sde_support=False,
+            use_sde=use_sde,
             sde_sample_freq=sde_sample_freq,
             use_sde_at_warmup=use_sde_at_warmup,
             support_multi_env=True,
+            supported_action_spaces=(spaces.Box,),
         )
         self.target_entropy = target_entropy
         self.log_ent_coef: th.Tensor | None = None
@@ -500,6 +507,8 @@ class EnsembleSAC(SAC):
         return True
 
     def train(self, gradient_steps: int, batch_size: int = 64) -> None:
+        if gradient_steps == 0:  # nothing to train (SB3's learn does not call train then; a direct call may)
+            return
         started = time.perf_counter()
         self.policy.set_training_mode(True)
         self._update_learning_rate(self._optimizers())
@@ -509,8 +518,10 @@ class EnsembleSAC(SAC):
             batches = self._sample_batches(gradient_steps, batch_size, sum(actor_update_due) if after_critic else 0)
         draws = self._draw_members(gradient_steps)
         infinite = self._has_infinite_masks()
+        # one actor pass per step where the actor changes every step: fresh masks, or gSDE's fresh exploration matrix
+        per_step = infinite or self.use_sde
         next_actions = NextActions(
-            self.actor, self._ent_coef, batches.next_observations, draws.next_action, actor_update_due, per_step=infinite
+            self.actor, self._ent_coef, batches.next_observations, draws.next_action, actor_update_due, per_step
         )
         # gamma (1 - done) of every step at once; SB3's dones exclude time-limit truncations, which keep the bootstrap
         bootstrap = (1 - batches.dones) * batches.discounts
@@ -519,6 +530,8 @@ class EnsembleSAC(SAC):
         for step, draw in enumerate(draws.steps(gradient_steps)):
             if infinite:
                 self._resample_infinite_masks()
+            if self.use_sde:  # SB3's SAC: one exploration matrix per gradient step, for a' and the actor's actions
+                self.actor.reset_noise()
             obs, actions = _at(batches.observations, step), batches.actions[step]
 
             # TD target: y = r + gamma (1 - done) (min_{j in draw.target} Q'_j(s', a') - alpha log pi(a'|s'))
@@ -740,7 +753,7 @@ def check_algorithm_args(args: dict[str, Any]) -> None:
         check_int(name, args[name])
     check_int("learning_starts", args["learning_starts"], low=0)
     gs = args["gradient_steps"]
-    check(is_int(gs) and (gs >= 1 or gs == -1), "gradient_steps", gs, "use an int >= 1, or -1 (one per env step collected)")
+    check(is_int(gs) and gs >= -1, "gradient_steps", gs, "use an int >= 0, or -1 (one per env step collected)")
     check(_is_number(args["tau"]) and 0 < args["tau"] <= 1, "tau", args["tau"], "use a number with 0 < tau <= 1")
     check(_is_number(args["gamma"]) and 0 <= args["gamma"] <= 1, "gamma", args["gamma"], "use a number with 0 <= gamma <= 1")
     for name in ("n_updated_members", "n_target_members"):
@@ -759,20 +772,12 @@ def check_algorithm_args(args: dict[str, Any]) -> None:
     check(_valid_ent_coef(ent), "ent_coef", ent, "use 'auto', 'auto_<initial value > 0>' or a number >= 0")
     policy_kwargs = args["policy_kwargs"]
     check(policy_kwargs is None or isinstance(policy_kwargs, dict), "policy_kwargs", policy_kwargs, "use a dict or None")
-    for where, value in (("use_sde", args["use_sde"]), ("policy_kwargs use_sde", (policy_kwargs or {}).get("use_sde", False))):
-        check(
-            value is False,
-            where,
-            value,
-            "gSDE is not supported: these algorithms explore with SAC's squashed Gaussian only (use_sde=False)",
-        )
-    check(is_int(args["sde_sample_freq"]), "sde_sample_freq", args["sde_sample_freq"], "use an int (unused without gSDE)")
-    check(
-        isinstance(args["use_sde_at_warmup"], bool),
-        "use_sde_at_warmup",
-        args["use_sde_at_warmup"],
-        "use True or False (unused without gSDE)",
-    )
+    check(isinstance(args["use_sde"], bool), "use_sde", args["use_sde"], "use True or False")
+    sde = (policy_kwargs or {}).get("use_sde", args["use_sde"])  # SB3's algorithms set it from their own use_sde
+    check(sde == args["use_sde"], "policy_kwargs use_sde", sde, f"pass use_sde to the algorithm (it has {args['use_sde']})")
+    freq = args["sde_sample_freq"]
+    check(is_int(freq) and freq >= -1, "sde_sample_freq", freq, "use an int >= 1, or -1 or 0 (once per rollout)")
+    check(isinstance(args["use_sde_at_warmup"], bool), "use_sde_at_warmup", args["use_sde_at_warmup"], "use True or False")
     target = args["target_entropy"]
     check(target == "auto" or _is_number(target), "target_entropy", target, "use 'auto' or a number")
 

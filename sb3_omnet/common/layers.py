@@ -274,8 +274,19 @@ class EnsembleMLP(nn.Module):
         :param detach: use parameters cut from the autograd graph (gradients still flow to ``x``)
         :return: outputs of shape ``(K, B, out)``
         """
+        return self.forward_with_latent(x, members, detach)[0]
+
+    def forward_with_latent(self, x: th.Tensor, members: Members = None, detach: bool = False) -> tuple[th.Tensor, th.Tensor]:
+        """
+        :meth:`forward`, and the input of the output layer (the last hidden layer's activations: gSDE's latent features).
+
+        :return: outputs ``(K, B, out)`` and latent features ``(K, B, net_arch[-1])`` (``(1, B, in)`` without hidden layers)
+        """
         last = len(self.linears) - 1
+        latent = x
         for depth, linear in enumerate(cast("list[MemberLinear]", self.linears)):
+            if depth == last:
+                latent = x
             x = linear.transform(x, members, detach)  # (B, out) for a single member: one unsqueeze, at the end
             if depth == last:
                 break
@@ -284,4 +295,4 @@ class EnsembleMLP(nn.Module):
             if self.norms is not None:
                 x = self.norms[depth](x, members, detach)
             x = self.activation(x)
-        return x.unsqueeze(0) if x.dim() == 2 else x
+        return (x.unsqueeze(0) if x.dim() == 2 else x), (latent.unsqueeze(0) if latent.dim() == 2 else latent)

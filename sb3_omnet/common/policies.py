@@ -5,13 +5,14 @@ from typing import Any, ClassVar
 import numpy as np
 import torch as th
 from gymnasium import spaces
-from stable_baselines3.common.distributions import SquashedDiagGaussianDistribution
+from stable_baselines3.common.distributions import SquashedDiagGaussianDistribution, StateDependentNoiseDistribution
 from stable_baselines3.common.policies import BaseModel, BasePolicy
 from stable_baselines3.common.preprocessing import get_action_dim
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, CombinedExtractor, FlattenExtractor, NatureCNN
 from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from stable_baselines3.sac.policies import LOG_STD_MAX, LOG_STD_MIN, SACPolicy
 from torch import nn
+from torch.nn import functional as F
 
 from sb3_omnet.common.acting import EVAL_SUBNETS, ActingSubnets, EvalSubnets
 from sb3_omnet.common.layers import INITS, EnsembleMLP, Init, MaskedLinear, MemberLayerNorm, MemberLinear
@@ -142,9 +143,17 @@ class EnsembleActor(BasePolicy):
     :param eval_subnets: which subnet(s) :meth:`predict` uses outside rollouts
     :param init: weight initialisation (:data:`~sb3_omnet.common.layers.Init`); the mean and log-std heads are
         initialised as two layers
+    :param use_sde: generalized state-dependent exploration (SB3's gSDE): the noise is the acting subnet's latent
+        features (its last hidden layer) times one exploration matrix shared by every subnet, and the log-std a
+        learned ``(latent, action_dim)`` parameter of the actor (not a head)
+    :param log_std_init: gSDE: the log-std parameter's initial value
+    :param full_std: gSDE: one std per latent feature and action dimension (else one per latent feature)
+    :param use_expln: gSDE: ``expln`` instead of ``exp`` to keep the std positive
+    :param clip_mean: gSDE: clip the mean action to ``[-clip_mean, clip_mean]`` before the tanh (0: no clipping)
     """
 
     action_space: spaces.Box
+    action_dist: SquashedDiagGaussianDistribution | StateDependentNoiseDistribution
 
     def __init__(
         self,
@@ -159,6 +168,11 @@ class EnsembleActor(BasePolicy):
         layer_norm: bool = False,
         eval_subnets: EvalSubnets = "mean",
         init: Init = "torch",
+        use_sde: bool = False,
+        log_std_init: float = -3,
+        full_std: bool = True,
+        use_expln: bool = False,
+        clip_mean: float = 2.0,
     ) -> None:
         super().__init__(
             observation_space,
@@ -170,18 +184,30 @@ class EnsembleActor(BasePolicy):
         self.action_dim = get_action_dim(action_space)
         self.net_arch, self.features_dim, self.activation_fn = net_arch, features_dim, activation_fn
         self.subnets, self.layer_norm, self.init = subnets, layer_norm, init
-        # one output layer for mean and log-std: the same as SB3's two heads, masked element-wise alike
+        self.use_sde, self.log_std_init, self.full_std, self.use_expln, self.clip_mean = (
+            use_sde, log_std_init, full_std, use_expln, clip_mean
+        )  # fmt: skip
+        # one output layer for mean and log-std: the same as SB3's two heads, masked element-wise alike (gSDE: the mean)
+        heads = 1 if use_sde else 2
         self.mlp = EnsembleMLP(
             features_dim,
-            2 * self.action_dim,
+            heads * self.action_dim,
             net_arch,
             subnets=subnets,
             layer_norm=layer_norm,
             activation_fn=activation_fn,
             init=init,
-            out_heads=2,
+            out_heads=heads,
         )
-        self.action_dist = SquashedDiagGaussianDistribution(self.action_dim)
+        if use_sde:
+            self.action_dist = StateDependentNoiseDistribution(
+                self.action_dim, full_std=full_std, use_expln=use_expln, learn_features=True, squash_output=True
+            )
+            latent_dim = net_arch[-1] if net_arch else features_dim
+            # SB3's call makes the log-std parameter and the first exploration matrix; its mean layer is ours (masked)
+            _, self.log_std = self.action_dist.proba_distribution_net(latent_dim, log_std_init, latent_dim)
+        else:
+            self.action_dist = SquashedDiagGaussianDistribution(self.action_dim)
         finite = self.mlp.masked and not self.mlp.masked_weights()[0][1].infinite
         self.acting = ActingSubnets(self.mlp.n_members, eval_subnets) if finite else None
         # a dense or infinite actor has no subnet to choose: it only keeps the argument to save it
@@ -215,23 +241,44 @@ class EnsembleActor(BasePolicy):
             layer_norm=self.layer_norm,
             eval_subnets=self.eval_subnets,
             init=self.init,
+            use_sde=self.use_sde,
+            log_std_init=self.log_std_init,
+            full_std=self.full_std,
+            use_expln=self.use_expln,
+            clip_mean=self.clip_mean,
         )
         return data
 
-    def dist_params(self, obs: PyTorchObs, members: Members) -> tuple[th.Tensor, th.Tensor]:
+    def _params(self, out: th.Tensor, latent: th.Tensor) -> tuple[th.Tensor, th.Tensor, th.Tensor | None]:
+        """The distribution's parameters from the MLP's output and latent features (gSDE: the mean, clipped)."""
+        if self.use_sde:
+            mean = F.hardtanh(out, -self.clip_mean, self.clip_mean) if self.clip_mean > 0 else out
+            return mean, self.log_std, latent
+        mean, log_std = out.split(self.action_dim, dim=-1)
+        return mean, th.clamp(log_std, LOG_STD_MIN, LOG_STD_MAX), None
+
+    def dist_params(self, obs: PyTorchObs, members: Members) -> tuple[th.Tensor, th.Tensor, th.Tensor | None]:
         """
         :param obs: observations, batch first
         :param members: one subnet index (``[k]`` or a tensor of shape ``(1,)``) for the whole batch, one per
             sample (shape ``(B,)``), or ``None`` for every subnet
-        :return: mean and clamped log-std, shape ``(K, B, action_dim)``
+        :return: mean ``(K, B, action_dim)``; clamped log-std ``(K, B, action_dim)`` (gSDE: the log-std parameter);
+            gSDE's latent features ``(K, B, latent)`` (``None`` without gSDE)
         """
         features = self.extract_features(obs, self.features_extractor)
         if members is not None and len(members) > 1:  # one subnet per sample: a batch of 1 per member
-            out = self.mlp(features.unsqueeze(1), members).transpose(0, 1)
+            out, latent = self.mlp.forward_with_latent(features.unsqueeze(1), members)
+            out, latent = out.transpose(0, 1), latent.transpose(0, 1)
         else:
-            out = self.mlp(features, members)
-        mean, log_std = out.split(self.action_dim, dim=-1)
-        return mean, th.clamp(log_std, LOG_STD_MIN, LOG_STD_MAX)
+            out, latent = self.mlp.forward_with_latent(features, members)
+        return self._params(out, latent)
+
+    def _member_log_prob(self, mean: th.Tensor, log_std: th.Tensor, latent: th.Tensor | None) -> tuple[th.Tensor, th.Tensor]:
+        """Actions and log-probabilities of one member's parameters, batch first (gSDE: one exploration matrix)."""
+        if isinstance(self.action_dist, StateDependentNoiseDistribution):
+            assert latent is not None, "gSDE needs the latent features"
+            return self.action_dist.log_prob_from_params(mean, log_std, latent)
+        return self.action_dist.log_prob_from_params(mean, log_std)
 
     def action_log_prob(self, obs: PyTorchObs, subnet: Members = None) -> tuple[th.Tensor, th.Tensor]:
         """
@@ -241,8 +288,8 @@ class EnsembleActor(BasePolicy):
         :param subnet: subnet index, ``[k]`` or shape ``(1,)``; ``None`` for a dense actor
         :return: actions ``(B, action_dim)`` and their log-probabilities ``(B,)``
         """
-        mean, log_std = self.dist_params(obs, subnet)
-        return self.action_dist.log_prob_from_params(mean[0], log_std[0])
+        mean, log_std, latent = self.dist_params(obs, subnet)
+        return self._member_log_prob(mean[0], log_std if self.use_sde else log_std[0], None if latent is None else latent[0])
 
     def action_log_prob_steps(self, obs: PyTorchObs, subnets: list[int] | None) -> tuple[th.Tensor, th.Tensor]:
         """
@@ -257,25 +304,46 @@ class EnsembleActor(BasePolicy):
         steps, batch = first.shape[:2]
         flat = map_observations(lambda t: t.reshape(steps * batch, *t.shape[2:]), obs)
         features = self.extract_features(flat, self.features_extractor)
-        out = self.mlp(features) if subnets is None else self.mlp(features.view(steps, batch, -1), subnets)
-        mean, log_std = out.reshape(steps * batch, -1).split(self.action_dim, dim=-1)
+        if subnets is None:
+            out, latent = self.mlp.forward_with_latent(features)
+        else:
+            out, latent = self.mlp.forward_with_latent(features.view(steps, batch, -1), subnets)
         # SB3's distribution sums log-probabilities over dim 1: give it (S * B, action_dim)
-        actions, log_prob = self.action_dist.log_prob_from_params(mean, th.clamp(log_std, LOG_STD_MIN, LOG_STD_MAX))
+        mean, log_std, latent_sde = self._params(out.reshape(steps * batch, -1), latent.reshape(steps * batch, -1))
+        actions, log_prob = self._member_log_prob(mean, log_std, latent_sde)
         return actions.view(steps, batch, -1), log_prob.view(steps, batch)
+
+    def reset_noise(self, batch_size: int = 1) -> None:
+        """
+        gSDE: draw new exploration matrices, one per env of ``batch_size`` (SB3's ``Actor.reset_noise``).
+
+        :param batch_size: number of exploration matrices (the envs of a rollout; 1 for training)
+        """
+        if not isinstance(self.action_dist, StateDependentNoiseDistribution):
+            raise ValueError("reset_noise() is only available with gSDE (use_sde=True)")
+        self.action_dist.sample_weights(self.log_std, batch_size=batch_size)
+
+    def get_std(self) -> th.Tensor:
+        """gSDE: the std of the exploration matrices' entries (SB3's ``Actor.get_std``)."""
+        if not isinstance(self.action_dist, StateDependentNoiseDistribution):
+            raise ValueError("get_std() is only available with gSDE (use_sde=True)")
+        return self.action_dist.get_std(self.log_std)
 
     def forward(self, obs: PyTorchObs, deterministic: bool = False) -> th.Tensor:
         members: th.Tensor | None = None  # the dense actor's one member
         if self.acting is not None:
             members = self.acting.subnets(batch_size(obs), deterministic)
             if members is None:  # the mean of every subnet's deterministic action
-                mean, _ = self.dist_params(obs, None)
+                mean, _, _ = self.dist_params(obs, None)
                 return th.tanh(mean).mean(dim=0)
         elif self.has_subnets:  # infinitely many subnets: fresh masks, one per observation
             self.mlp.resample_masks_()
             members = th.arange(batch_size(obs)) % self.n_subnets
-        mean, log_std = self.dist_params(obs, members)
-        if mean.shape[0] != 1:
-            mean, log_std = mean.transpose(0, 1), log_std.transpose(0, 1)
+        mean, log_std, latent = self.dist_params(obs, members)
+        if isinstance(self.action_dist, StateDependentNoiseDistribution):
+            # gSDE: each env's noise from its exploration matrix and its subnet's latent features
+            assert latent is not None, "gSDE needs the latent features"
+            return self.action_dist.actions_from_params(mean[0], log_std, latent[0], deterministic=deterministic)
         return self.action_dist.actions_from_params(mean[0], log_std[0], deterministic=deterministic)
 
     def _predict(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:
@@ -310,8 +378,12 @@ class EnsembleSACPolicy(SACPolicy):
     :param normalize_images: whether to divide image observations by 255
     :param optimizer_class: optimizer of actor and critic
     :param optimizer_kwargs: its keyword arguments (default: the fused implementation of Adam)
-    :param kwargs: SB3 ``SACPolicy``'s gSDE arguments (``use_sde``, ``log_std_init``, ``use_expln``, ``clip_mean``),
-        accepted at SB3's defaults only: these algorithms explore with SAC's squashed Gaussian
+    :param use_sde: gSDE exploration (SB3's; see :class:`EnsembleActor`); set by the algorithm's ``use_sde``
+    :param log_std_init: gSDE: initial value of the log-std parameter
+    :param use_expln: gSDE: ``expln`` instead of ``exp`` for the std
+    :param clip_mean: gSDE: clip the mean action to ``[-clip_mean, clip_mean]`` before the tanh (0: no clipping)
+    :param full_std: gSDE: one std per latent feature and action dimension (SB3's ``Actor`` default), else per feature
+    :param kwargs: nothing else: an unknown argument is refused by name
     """
 
     #: the features extractor when none is given (what distinguishes the MlpPolicy, CnnPolicy and MultiInputPolicy)
@@ -341,9 +413,17 @@ class EnsembleSACPolicy(SACPolicy):
         normalize_images: bool = True,
         optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
         optimizer_kwargs: dict[str, Any] | None = None,
+        use_sde: bool = False,
+        log_std_init: float = -3,
+        use_expln: bool = False,
+        clip_mean: float = 2.0,
+        full_std: bool = True,
         **kwargs: Any,
     ) -> None:
         check_policy_args(observation_space, action_space, net_arch, n_critics, layer_norm, dropout, eval_subnets, kwargs)
+        check_gsde_args(
+            use_sde=use_sde, log_std_init=log_std_init, use_expln=use_expln, clip_mean=clip_mean, full_std=full_std
+        )
         if not isinstance(share_features_extractor, bool):
             raise ValueError(f"share_features_extractor={share_features_extractor!r} is not allowed: use True or False")
         features_extractor_class = features_extractor_class or self.default_features_extractor
@@ -367,6 +447,7 @@ class EnsembleSACPolicy(SACPolicy):
             actor_layer_norm=actor_layer_norm,
             dropout=dropout,
             init=init,
+            full_std=full_std,
         )
         self._eval_subnets: EvalSubnets = eval_subnets  # read by make_actor; afterwards the actor owns it
         super().__init__(
@@ -382,6 +463,10 @@ class EnsembleSACPolicy(SACPolicy):
             optimizer_kwargs=optimizer_kwargs,
             n_critics=n_critics,
             share_features_extractor=share_features_extractor,
+            use_sde=use_sde,
+            log_std_init=log_std_init,
+            use_expln=use_expln,
+            clip_mean=clip_mean,
         )
 
     def _build(self, lr_schedule: Schedule) -> None:
@@ -392,7 +477,7 @@ class EnsembleSACPolicy(SACPolicy):
                 target_layer.subnet_masks = layer.subnet_masks
 
     def make_actor(self, features_extractor: BaseFeaturesExtractor | None = None) -> EnsembleActor:  # type: ignore[override]
-        kwargs = self._update_features_extractor(self.net_args, features_extractor)
+        kwargs = self._update_features_extractor(self.actor_kwargs, features_extractor)  # SB3's, gSDE's included
         layer_norm = self._ensemble_kwargs["actor_layer_norm"]
         return EnsembleActor(
             **kwargs,
@@ -400,6 +485,7 @@ class EnsembleSACPolicy(SACPolicy):
             layer_norm=self._ensemble_kwargs["layer_norm"] if layer_norm is None else layer_norm,
             eval_subnets=self._eval_subnets,
             init=self._ensemble_kwargs["init"],
+            full_std=self._ensemble_kwargs["full_std"],
         ).to(self.device)
 
     def make_critic(self, features_extractor: BaseFeaturesExtractor | None = None) -> EnsembleCritic:  # type: ignore[override]
@@ -414,8 +500,6 @@ class EnsembleSACPolicy(SACPolicy):
 
     def _get_constructor_parameters(self) -> dict[str, Any]:
         data = super()._get_constructor_parameters()
-        for key in ("use_sde", "log_std_init", "use_expln", "clip_mean"):
-            data.pop(key, None)
         data.update(self._ensemble_kwargs, eval_subnets=self.actor.eval_subnets)
         return data
 
@@ -474,7 +558,7 @@ def check_policy_args(
     layer_norm: Any,
     dropout: Any,
     eval_subnets: Any,
-    unsupported: dict[str, Any],
+    unknown: dict[str, Any],
 ) -> None:
     """Raise ``ValueError`` naming the first argument an :class:`EnsembleSACPolicy` cannot use."""
     if not isinstance(action_space, spaces.Box):
@@ -498,18 +582,21 @@ def check_policy_args(
         raise ValueError(f"dropout={dropout!r} is not allowed: use a number with 0 <= dropout < 1")
     if eval_subnets not in EVAL_SUBNETS:
         raise ValueError(f"eval_subnets={eval_subnets!r} is not allowed: use one of {EVAL_SUBNETS}")
-    for key, value in unsupported.items():
-        if key not in GSDE_DEFAULTS:
-            raise ValueError(f"unknown policy argument {key}={value!r}")
-        if value != GSDE_DEFAULTS[key]:
-            raise ValueError(
-                f"{key}={value!r} is not supported: it configures gSDE, and these algorithms explore with SAC's "
-                f"squashed Gaussian only (leave {key}={GSDE_DEFAULTS[key]!r})"
-            )
+    for key, value in unknown.items():
+        raise ValueError(f"unknown policy argument {key}={value!r}")
 
 
-#: SB3 SACPolicy's gSDE arguments and their defaults, the only values accepted
-GSDE_DEFAULTS: dict[str, Any] = {"use_sde": False, "log_std_init": -3, "use_expln": False, "clip_mean": 2.0}
+def check_gsde_args(**args: Any) -> None:
+    """Raise ``ValueError`` naming the first gSDE argument of an :class:`EnsembleSACPolicy` that is out of range."""
+    for name in ("use_sde", "use_expln", "full_std"):
+        if not isinstance(args[name], bool):
+            raise ValueError(f"{name}={args[name]!r} is not allowed: use True or False")
+    for name, low in (("log_std_init", -np.inf), ("clip_mean", 0.0)):
+        value = args[name]
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value) or value < low:
+            raise ValueError(f"{name}={value!r} is not allowed: use a finite number" + (" >= 0" if low == 0 else ""))
+
+
 #: the observation spaces SB3's preprocessing handles
 OBSERVATION_SPACES = (spaces.Box, spaces.Discrete, spaces.MultiDiscrete, spaces.MultiBinary, spaces.Dict)
 

@@ -65,6 +65,15 @@ def test_reset_keeps_the_initialisation():
     assert all(layer.bias.abs().max() == 0 for layer in [*model.critic.q_net.linears, *model.actor.mlp.linears])
 
 
+def test_reset_sets_the_gsde_log_std_back():
+    model = small(SRSAC, use_sde=True, policy_kwargs=dict(log_std_init=-2.0), learning_starts=10, gradient_steps=2,
+                  policy_delay=1)  # fmt: skip
+    model.learn(30)
+    assert not th.all(model.actor.log_std == -2.0)
+    model.reset_networks()
+    assert th.all(model.actor.log_std == -2.0)
+
+
 def test_unknown_init_is_refused():
     with pytest.raises(ValueError, match="init='kaiming' is not allowed"):
         small(OMNetSAC, policy_kwargs=dict(init="kaiming"))

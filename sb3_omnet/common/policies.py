@@ -511,10 +511,13 @@ class EnsembleSACPolicy(SACPolicy):
 
     @th.no_grad()
     def reset_parameters(self) -> None:
-        """Re-initialise actor and critic (masks are kept) and copy the critic into the target critic."""
+        """Re-initialise actor and critic (masks are kept; gSDE's log-std to ``log_std_init``) and copy the critic into
+        the target critic."""
         for module in (*self.actor.modules(), *self.critic.modules()):
             if isinstance(module, (MemberLinear, MemberLayerNorm)):
                 module.reset_parameters()
+        if self.actor.use_sde:
+            self.actor.log_std.fill_(self.actor.log_std_init)
         self.critic_target.load_state_dict(self.critic.state_dict())
 
     def predict(

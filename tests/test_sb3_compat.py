@@ -211,8 +211,13 @@ def test_sb3_callbacks(name, tmp_path):
     assert np.isfinite(mean)
 
 
-@pytest.mark.parametrize("name", sorted(OURS))
-@pytest.mark.parametrize("policy,make_env", [("MlpPolicy", lambda: gym.make("Pendulum-v1")), ("CnnPolicy", image_env)])
+# every algorithm with the MlpPolicy; images (SB3's CnnPolicy save/load case) for a subnet actor and a dense one
+GSDE_CASES = [(name, "MlpPolicy", lambda: gym.make("Pendulum-v1")) for name in sorted(OURS)] + [
+    (name, "CnnPolicy", image_env) for name in ("omnet", "sac20")
+]
+
+
+@pytest.mark.parametrize("name,policy,make_env", GSDE_CASES)
 def test_gsde_trains_saves_and_loads(name, policy, make_env, tmp_path):
     """SB3's save/load test with use_sde=True: its settings, the log-std parameter and the predictions survive a load."""
     cls = OURS[name]

@@ -374,3 +374,35 @@ def test_discrete_observations():
     model = tiny(OMNetSAC, env=DiscreteObs())
     model.learn(50)
     assert model.predict(2)[0].shape == (1,)
+
+
+@pytest.mark.parametrize("name", ["omnet", "redq"])
+def test_tau_zero_keeps_the_target_critic_fixed(name):
+    """SB3 accepts tau=0 (its batch-norm test relies on it): the target critic never moves."""
+    model = tiny(OURS[name], tau=0.0)
+    before = {k: v.clone() for k, v in model.critic_target.state_dict().items()}
+    model.learn(40)
+    _assert_same_state(before, model.critic_target.state_dict())
+
+
+class BatchNormExtractor(th.nn.Module):
+    """A features extractor with batch-norm running statistics (SB3's train/eval-mode test uses one)."""
+
+    def __init__(self, observation_space: gym.Space) -> None:
+        super().__init__()
+        self.features_dim = int(np.prod(observation_space.shape))
+        self.norm = th.nn.BatchNorm1d(self.features_dim)
+
+    def forward(self, obs: th.Tensor) -> th.Tensor:
+        return self.norm(th.flatten(obs, start_dim=1))
+
+
+@pytest.mark.parametrize("name", ["omnet", "sac20"])
+def test_batch_norm_statistics_are_copied_to_the_target_critic(name):
+    """As SB3's SAC: the running statistics are copied at each target update, even with tau=0."""
+    model = tiny(OURS[name], tau=0.0, policy_kwargs=dict(features_extractor_class=BatchNormExtractor))
+    model.learn(40)
+    critic, target = model.critic.features_extractor.norm, model.critic_target.features_extractor.norm
+    assert not th.allclose(critic.running_mean, th.zeros_like(critic.running_mean))  # training moved them
+    th.testing.assert_close(target.running_mean, critic.running_mean)
+    th.testing.assert_close(target.running_var, critic.running_var)

@@ -35,6 +35,7 @@ from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, PyTorchObs, Schedule
+from stable_baselines3.common.utils import get_parameters_by_name
 from stable_baselines3.common.vec_env import VecCheckNan
 
 from sb3_omnet.common.callbacks import callback_list
@@ -380,6 +381,9 @@ class EnsembleSAC(SAC):
         # parameter lists for the fused Polyak update (masks are buffers: identical in both, never averaged)
         self._target_params: list[th.Tensor] = list(self.critic_target.parameters())
         self._critic_params: list[th.Tensor] = list(self.critic.parameters())
+        # batch-norm running statistics (a features extractor's) are copied to the target at each Polyak update, as SB3
+        self._batch_norm_stats = get_parameters_by_name(self.critic, ["running_"])
+        self._batch_norm_stats_target = get_parameters_by_name(self.critic_target, ["running_"])
         self.critic_update_counts = th.zeros(n_members, dtype=th.long, device=self.device)
         self.skipped_updates = 0
         self.actor_update_counts = th.zeros(self.actor.n_subnets, dtype=th.long, device=self.device)
@@ -434,7 +438,8 @@ class EnsembleSAC(SAC):
         return super()._init_callback(callbacks, progress_bar)
 
     def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "_target_params", "_critic_params"]
+        return [*super()._excluded_save_params(), "_target_params", "_critic_params", "_batch_norm_stats",
+                "_batch_norm_stats_target"]  # fmt: skip
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         state_dicts, variables = super()._get_torch_save_params()
@@ -565,6 +570,8 @@ class EnsembleSAC(SAC):
             if (self._n_updates + step + 1) % self.target_update_interval == 0:
                 with phase(POLYAK):
                     fused_polyak_update(self._critic_params, self._target_params, self.tau)
+                    if self._batch_norm_stats:
+                        th._foreach_copy_(self._batch_norm_stats_target, self._batch_norm_stats)
 
             # DroQ's order: the actor learns after the critic's step and the Polyak update, on a minibatch of its own
             if actor_update_due[step] and after_critic:
@@ -754,7 +761,8 @@ def check_algorithm_args(args: dict[str, Any]) -> None:
     check_int("learning_starts", args["learning_starts"], low=0)
     gs = args["gradient_steps"]
     check(is_int(gs) and gs >= -1, "gradient_steps", gs, "use an int >= 0, or -1 (one per env step collected)")
-    check(_is_number(args["tau"]) and 0 < args["tau"] <= 1, "tau", args["tau"], "use a number with 0 < tau <= 1")
+    tau = args["tau"]
+    check(_is_number(tau) and 0 <= tau <= 1, "tau", tau, "use a number with 0 <= tau <= 1 (0: a fixed target, as in SB3)")
     check(_is_number(args["gamma"]) and 0 <= args["gamma"] <= 1, "gamma", args["gamma"], "use a number with 0 <= gamma <= 1")
     for name in ("n_updated_members", "n_target_members"):
         value = args[name]

@@ -570,8 +570,8 @@ class EnsembleSAC(SAC):
             if (self._n_updates + step + 1) % self.target_update_interval == 0:
                 with phase(POLYAK):
                     fused_polyak_update(self._critic_params, self._target_params, self.tau)
-                    if self._batch_norm_stats:
-                        th._foreach_copy_(self._batch_norm_stats_target, self._batch_norm_stats)
+                    if self._batch_norm_stats:  # copied (tau = 1), as SB3's SAC does
+                        fused_polyak_update(self._batch_norm_stats, self._batch_norm_stats_target, 1.0)
 
             # DroQ's order: the actor learns after the critic's step and the Polyak update, on a minibatch of its own
             if actor_update_due[step] and after_critic:

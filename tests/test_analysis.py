@@ -10,6 +10,7 @@ import pytest
 import sb3_omnet
 from sb3_omnet.analysis.figures import normalized_scores, seed_scores
 from sb3_omnet.analysis.maze_maps import subnet_paths
+from sb3_omnet.analysis.reference import REFERENCES, fixed_scale, random_return
 from sb3_omnet.analysis.runs import find_runs, group_runs
 from sb3_omnet.analysis.statistics import aggregate_estimates, curve_interval, improvement_probabilities, score_matrices
 from sb3_omnet.analysis.visitation import load_positions, visitation_counts, visited_fraction
@@ -84,8 +85,8 @@ def test_rliable_statistics_on_runs_whose_answer_is_known(tmp_path):
             _run(tmp_path, "a", "omnet", env, seed, [[0, 0], [100 + 10 * seed] * 2])
             _run(tmp_path, "b", "sac", env, seed, [[0, 0], [50, 50]])
     groups = group_runs(find_runs(tmp_path))
-    best = dict.fromkeys(("Hopper-v4", "Walker2d-v4"), 120.0)  # a's mean over seeds: 100 + 10 * 2
-    matrices, envs = score_matrices(groups, last_steps=1000, best=best)
+    scale = dict.fromkeys(("Hopper-v4", "Walker2d-v4"), (0.0, 120.0))  # a's mean over seeds: 100 + 10 * 2
+    matrices, envs = score_matrices(groups, last_steps=1000, scale=scale)
     assert envs == ["Hopper-v4", "Walker2d-v4"] and matrices["a"].shape == (5, 2)
     np.testing.assert_allclose(matrices["a"][:, 0], [(100 + 10 * s) / 120 for s in seeds])
     stats = aggregate_estimates(matrices, reps=500)
@@ -114,6 +115,13 @@ def test_plot_writes_the_rliable_statistics(tmp_path):
     data = json.loads((tmp_path / "fig" / "summary.json").read_text())["rliable"]
     assert data["of"] == "omnet" and data["improvements"]["redq"] == pytest.approx([1.0, 1.0, 1.0])
     assert "| P(omnet > redq) | 1.000 [1.000, 1.000] |" in (tmp_path / "fig" / "summary.md").read_text()
+    # the same runs on the fixed scale: (G - random) / (REDQ's published return - random), per env
+    fixed = json.loads((tmp_path / "fig" / "summary.json").read_text())["rliable_fixed_scale"]
+    expected = np.mean([(100 + 1 - REFERENCES[env].random) / (REFERENCES[env].reference - REFERENCES[env].random)
+                        for env in ("Hopper-v4", "Walker2d-v4")])  # fmt: skip
+    assert fixed["aggregates"]["omnet"]["mean"][0] == pytest.approx(expected)
+    assert fixed["improvements"] == {} and (tmp_path / "fig" / "aggregate_metrics_fixed.png").stat().st_size > 0
+    assert "a fixed scale (G - random)" in (tmp_path / "fig" / "summary.md").read_text()
     # one run per label: no rliable statistics (zero-width intervals would look like certainty)
     main(
         [
@@ -136,6 +144,13 @@ def test_plot_writes_the_rliable_statistics(tmp_path):
     main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "single"), "--last-steps", "1000", "--no-flops"])
     assert json.loads((tmp_path / "single" / "summary.json").read_text())["rliable"] is None
     assert not (tmp_path / "single" / "aggregate_metrics.png").exists()
+
+
+def test_the_fixed_scale_is_refused_where_an_env_has_no_reference_and_its_random_returns_are_measured():
+    assert fixed_scale(["Hopper-v4", "Pendulum-v1"]) is None
+    assert fixed_scale(["Ant-v4"]) == {"Ant-v4": (REFERENCES["Ant-v4"].random, 5369.0)}
+    # the committed random return is what the function measures (Hopper's random episodes are short)
+    assert random_return("Hopper-v4") == pytest.approx(REFERENCES["Hopper-v4"].random, abs=0.05)
 
 
 def test_plot_command_writes_figures_and_the_tables_behind_them(tmp_path, capsys):

@@ -55,7 +55,7 @@ def _write(out: Path, name: str, markdown: str, data: dict[str, Any]) -> None:
 
 def plot(argv: list[str]) -> None:
     """``sb3-omnet plot RUNS -o OUT``: learning curves, normalized scores, FLOPs scatter, value bias."""
-    from sb3_omnet.analysis import figures
+    from sb3_omnet.analysis import figures, reference
     from sb3_omnet.analysis.flops import flops_of_preset, flops_of_saved_model
 
     parser = argparse.ArgumentParser(prog="sb3-omnet plot", description="The paper's result figures from run folders.")
@@ -110,16 +110,24 @@ def plot(argv: list[str]) -> None:
         "Evaluation returns:",
         figures.returns_markdown(groups, args.steps),
     ]
-    stats = _rliable_statistics(groups, table, runs, args.last_steps)
-    if stats is not None:
-        sections.insert(2, stats.pop("markdown"))
-        written += figures.plot_statistics(stats["aggregates"], {k: np.array(v) for k, v in stats["profiles"].items()},
-                                           np.array(stats["taus"]), stats["improvements"], stats["of"], out)  # fmt: skip
+    envs = sorted({env for _, env in groups})
+    best = {env: max(entry["raw"][env] for entry in table.values() if env in entry["raw"]) for env in envs}
+    paper_scale = None if any(b <= 0 for b in best.values()) else {env: (0.0, b) for env, b in best.items()}
+    stats = _rliable_statistics(groups, runs, args.last_steps, paper_scale, "the paper's scale (1: the best label's average)")
+    fixed_name = f"a fixed scale {reference.FIXED_SCALE}"
+    fixed = _rliable_statistics(groups, runs, args.last_steps, reference.fixed_scale(envs), fixed_name, improvements=False)
+    for position, (entry, suffix) in enumerate(((stats, ""), (fixed, "_fixed"))):
+        if entry is not None:
+            sections.insert(2 + position, entry.pop("markdown"))
+            written += figures.plot_statistics(entry["aggregates"], {k: np.array(v) for k, v in entry["profiles"].items()},
+                                               np.array(entry["taus"]), entry["improvements"], entry["of"], out,
+                                               suffix=suffix, scale=entry["scale"])  # fmt: skip
     bias = figures.value_bias_markdown(bias_curves)
     markdown = "\n\n".join(sections + ([bias] if bias else []))
     if curves is None:
         markdown += "\n\nThe normalized score is not defined here (a best average return <= 0): no normalized-score curves."
-    data = {"normalized_scores": table, "flops_vs_redq": flops, "rliable": stats, "runs": [shown(r.path, out) for r in runs]}
+    data = {"normalized_scores": table, "flops_vs_redq": flops, "rliable": stats, "rliable_fixed_scale": fixed,
+            "runs": [shown(r.path, out) for r in runs]}  # fmt: skip
     _write(out, "summary", markdown, data)
     print(markdown)
     print(f"wrote {', '.join(str(p) for p in written)} and {out / 'summary.md'}, {out / 'summary.json'}")
@@ -134,31 +142,41 @@ def _budget_line(runs: list[Run], max_timesteps: int | None) -> str:
     return f", evaluations up to env step {max_timesteps}" + (f"; ending before it: {', '.join(short)}" if short else "")
 
 
-def _rliable_statistics(groups: dict, table: dict[str, dict], runs: list[Run], last_steps: int) -> dict[str, Any] | None:
+def _rliable_statistics(
+    groups: dict,
+    runs: list[Run],
+    last_steps: int,
+    scale: dict[str, tuple[float, float]] | None,
+    name: str,
+    improvements: bool = True,
+) -> dict[str, Any] | None:
     """
     rliable's statistics of the normalized scores (:mod:`sb3_omnet.analysis.statistics`), with the probability of
-    improvement of the OMNet label (the first whose algorithm is ``omnet``) over each other; ``None`` where the
-    normalized score is not defined (a best average return <= 0), fewer than two labels cover every env, or a label has
-    a single run per env (its intervals would have zero width).
+    improvement of the OMNet label (the first whose algorithm is ``omnet``) over each other; ``None`` where the scale is
+    not defined (``scale`` None), fewer than two labels cover every env, or a label has a single run per env (its
+    intervals would have zero width).
+
+    :param scale: per env, the returns that score 0 and 1
+    :param name: the scale, in words
+    :param improvements: whether to estimate the probabilities of improvement (a per-env increasing change of scale
+        leaves them as they are, so one scale is enough)
     """
     from sb3_omnet.analysis import statistics
 
-    best: dict[str, float] = {}
-    for entry in table.values():
-        for env, score in entry["raw"].items():
-            best[env] = max(best.get(env, -np.inf), score)
-    if any(b <= 0 for b in best.values()):
+    if scale is None:
         return None
-    matrices, envs = statistics.score_matrices(groups, last_steps, best)
+    matrices, envs = statistics.score_matrices(groups, last_steps, scale)
     if len(matrices) < 2 or min(len(m) for m in matrices.values()) < 2:  # one run per label: a bootstrap has nothing to say
         return None
     of = next((r.label for r in runs if r.algo == "omnet" and r.label in matrices), None)
     taus = np.linspace(0.0, 1.25, 51)
     aggregates = statistics.aggregate_estimates(matrices)
-    improvements = statistics.improvement_probabilities(matrices, of) if of is not None else {}
+    found = statistics.improvement_probabilities(matrices, of) if of is not None and improvements else {}
     profiles = statistics.performance_profiles(matrices, taus)
-    markdown = statistics.statistics_markdown(aggregates, improvements, of, envs, {k: len(v) for k, v in matrices.items()})
-    return {"aggregates": aggregates, "improvements": improvements, "of": of, "taus": taus.tolist(),
+    markdown = statistics.statistics_markdown(aggregates, found, of, envs, {k: len(v) for k, v in matrices.items()}, name)
+    if not improvements:
+        markdown += "\n\nThe probabilities of improvement are the same on every scale that is increasing per env."
+    return {"aggregates": aggregates, "improvements": found, "of": of, "taus": taus.tolist(), "scale": name,
             "profiles": {k: v.tolist() for k, v in profiles.items()}, "markdown": markdown}  # fmt: skip
 
 

@@ -225,8 +225,15 @@ def plot_statistics(
     improvements: dict[str, list[float]],
     of: str | None,
     out: str | Path,
+    suffix: str = "",
+    scale: str = "the paper's scale",
 ) -> list[Path]:
-    """The aggregate metrics with their intervals, the performance profiles and the probabilities of improvement."""
+    """
+    The aggregate metrics with their intervals, the performance profiles and the probabilities of improvement.
+
+    :param suffix: appended to each file's name (one set of figures per scale)
+    :param scale: what the normalized score's 0 and 1 are, in words (the titles say it)
+    """
     labels = list(aggregates)
     fig, axes = plt.subplots(1, 3, figsize=(11, 0.5 + 0.45 * len(labels)), squeeze=False)
     for ax, (name, title) in zip(axes[0], (("iqm", "IQM"), ("mean", "mean"), ("optimality_gap", "optimality gap"))):
@@ -237,17 +244,18 @@ def plot_statistics(
         ax.set_yticks(range(len(labels)), labels if ax is axes[0][0] else [""] * len(labels))
         ax.set_title(title, fontsize=9)
         ax.grid(axis="x", alpha=0.3)
-    fig.suptitle("Normalized score: point estimate and 95% stratified-bootstrap CI (rliable)", fontsize=9, y=1.04)
-    written = save_figure(fig, out, "aggregate_metrics")
+    fig.suptitle(f"Normalized score, {scale}: point estimate and 95% stratified-bootstrap CI (rliable)", fontsize=9, y=1.04)
+    written = save_figure(fig, out, "aggregate_metrics" + suffix)
 
     fig, ax = plt.subplots(figsize=(5.0, 3.6))
     for label, (profile, low, high) in profiles.items():
         line = ax.plot(taus, profile, label=label)[0]
         ax.fill_between(taus, low, high, color=line.get_color(), alpha=0.2, linewidth=0)
-    ax.set(xlabel="normalized score tau", ylabel="fraction of runs with score > tau", title="Performance profiles")
+    ax.set(xlabel="normalized score tau", ylabel="fraction of runs with score > tau")
+    ax.set_title(f"Performance profiles, {scale}", fontsize=8)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
-    written += save_figure(fig, out, "performance_profiles")
+    written += save_figure(fig, out, "performance_profiles" + suffix)
 
     if improvements and of is not None:
         fig, ax = plt.subplots(figsize=(5.0, 0.6 + 0.4 * len(improvements)))
@@ -257,5 +265,5 @@ def plot_statistics(
         ax.axvline(0.5, color="grey", linestyle="--", linewidth=1)
         ax.set_yticks(range(len(improvements)), [f"P({of} > {other})" for other in improvements])
         ax.set(xlim=(0, 1), xlabel="probability of improvement (95% CI)")
-        written += save_figure(fig, out, "probability_of_improvement")
+        written += save_figure(fig, out, "probability_of_improvement" + suffix)
     return written

@@ -3,9 +3,10 @@ Statistics of run results with rliable (Agarwal et al., "Deep RL at the Edge of 
 stratified-bootstrap confidence intervals of the IQM, the mean and the optimality gap of the paper's normalized
 scores, performance profiles, and the probability that one algorithm improves on another.
 
-The scores are the paper's normalized score per run: each seed's average evaluation return over the last
-``last_steps`` env steps, divided by the best label's seed-averaged score on that env (as
-:func:`sb3_omnet.analysis.figures.normalized_scores`), so 1 is the best label on average.
+The scores are normalized per run: each seed's average evaluation return over the last ``last_steps`` env steps,
+either on the paper's scale (divided by the best label's seed-averaged score on that env, as
+:func:`sb3_omnet.analysis.figures.normalized_scores`, so 1 is the best label on average) or on a fixed scale per env
+(:mod:`sb3_omnet.analysis.reference`).
 """
 
 import warnings
@@ -29,11 +30,14 @@ def _rliable() -> Any:
     return library, metrics
 
 
-def score_matrices(groups: Groups, last_steps: int, best: dict[str, float]) -> tuple[dict[str, np.ndarray], list[str]]:
+def score_matrices(
+    groups: Groups, last_steps: int, scale: dict[str, tuple[float, float]]
+) -> tuple[dict[str, np.ndarray], list[str]]:
     """
     :param groups: runs per (label, env)
     :param last_steps: the score's window (the paper: the last 50K env steps)
-    :param best: per env, the normalizing score (the best label's seed-averaged score)
+    :param scale: per env, the returns that score 0 and 1: ``(0, best)`` on the paper's scale (the best label's
+        seed-averaged score), ``(random, reference)`` on a fixed one (:mod:`sb3_omnet.analysis.reference`)
     :return: per label, normalized scores of shape ``(runs, envs)`` (rliable's layout; seeds beyond the fewest any env
         has are left out, so every env has as many runs), and the envs, in column order; labels missing an env are
         left out
@@ -43,7 +47,8 @@ def score_matrices(groups: Groups, last_steps: int, best: dict[str, float]) -> t
     for label in sorted({label for label, _ in groups}):
         if not all((label, env) in groups for env in envs):
             continue
-        columns = [seed_scores(groups[(label, env)], last_steps) / best[env] for env in envs]
+        columns = [(seed_scores(groups[(label, env)], last_steps) - scale[env][0]) / (scale[env][1] - scale[env][0])
+                   for env in envs]  # fmt: skip
         runs = min(len(column) for column in columns)
         matrices[label] = np.stack([column[:runs] for column in columns], axis=1)
     return matrices, envs
@@ -122,10 +127,13 @@ def curve_interval(values: np.ndarray, reps: int = REPS, level: float = 0.95, se
 
 
 def statistics_markdown(aggregates: dict[str, dict[str, list]], improvements: dict[str, list[float]], of: str | None,
-                        envs: list[str], runs: dict[str, int]) -> str:  # fmt: skip
-    """:return: the rliable tables as markdown"""
+                        envs: list[str], runs: dict[str, int], scale: str = "the paper's scale") -> str:  # fmt: skip
+    """
+    :param scale: what 0 and 1 are, in words
+    :return: the rliable tables as markdown
+    """
     counts = ", ".join(f"{label} {n}" for label, n in runs.items())
-    lines = [f"rliable on the normalized scores ({', '.join(envs)}; runs per env: {counts}): "
+    lines = [f"rliable on the normalized scores, {scale} ({', '.join(envs)}; runs per env: {counts}): "
              f"point estimate [95% stratified-bootstrap CI, {REPS} resamples].", "",
              "| label | IQM | mean | optimality gap |", "|---|---|---|---|"]  # fmt: skip
     for label, entry in sorted(aggregates.items(), key=lambda item: -item[1]["iqm"][0]):

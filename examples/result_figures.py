@@ -1,5 +1,5 @@
 """
-The paper's result figures (Figures 3, 4 and 9 and the value-bias figure) at a chosen scale: a sweep, then
+The paper's result figures (Figures 2, 3, 4 and 9) at a chosen scale: a sweep, then
 ``sb3-omnet plot`` (learning curves with confidence bands, the normalized-score table, the FLOPs-vs-score
 scatter, normalized-score curves, value-bias curves).
 

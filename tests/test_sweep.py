@@ -64,7 +64,7 @@ def test_bad_grids_name_the_problem(grid, message):
 
 def test_shipped_grids_expand():
     sizes = {path.stem: len(expand(load_grid(path.stem))) for path in GRIDS_DIR.glob("*.yml")}
-    assert sizes["main"] == 6 * 4 * 10  # the paper's Figure 3: 6 algorithms x 4 envs x 10 seeds
+    assert sizes["main"] == 6 * 4 * 10  # the paper's Figure 2: 6 algorithms x 4 envs x 10 seeds
     assert sizes["subnets"] == 6 * 4 * 10  # 2, 3, 4, 5, 8 and infinitely many subnets
     assert sizes["sparsity"] == 5 * 4 * 10 and sizes["maze"] == 2 * 10 and sizes["noise"] == 2 * 5 * 10
     ablations = {t.label: t.hyperparams for t in expand(load_grid("hopper_omnet_ablations"))}

@@ -1,5 +1,5 @@
 """
-The paper's result figures from run folders (Figures 3, 4 and 9 and the value-bias figure): learning curves with
+The paper's result figures from run folders (Figures 2, 3, 4 and 9): learning curves with
 bootstrap confidence bands across seeds, the normalized score, the FLOPs-vs-score scatter, normalized-score
 curves (the ablations) and value-bias curves. Each figure is written as PNG and PDF.
 """

@@ -1,4 +1,4 @@
-# The paper's main comparison (Section 4.1, Figure 3): 6 algorithms x 4 MuJoCo envs x 10 seeds x 300K env steps,
+# The paper's main comparison (Section 4.1, Figure 2): 6 algorithms x 4 MuJoCo envs x 10 seeds x 300K env steps,
 # evaluated every 5K steps (10 deterministic episodes), with the value bias (REDQ's protocol) every 5K steps.
 folder: sweeps/main
 n_timesteps: 300000

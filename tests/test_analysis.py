@@ -3,6 +3,7 @@
 import itertools
 import json
 from pathlib import Path
+from unittest.mock import patch
 
 import numpy as np
 import pytest
@@ -182,20 +183,37 @@ def test_plot_names_a_relative_folder_as_given(tmp_path, monkeypatch):
 def test_plot_tabulates_the_value_bias_on_the_steps_every_seed_measured(tmp_path):
     for seed, (steps, bias) in enumerate((([1000, 2000, 3000], [0.5, 0.25, 0.1]), ([1000, 2000], [0.3, 0.05]))):
         folder = _run(tmp_path / "runs", "omnet", "omnet", "Pendulum-v1", seed, [[-900, -900], [-150, -150]])
-        np.savez(folder / "value_bias.npz", timesteps=np.array(steps, dtype=float), normalized_mean=np.array(bias))
+        np.savez(folder / "value_bias.npz", timesteps=np.array(steps, dtype=float), normalized_mean=np.array(bias),
+                 mean=np.array(bias) * 150.0)  # fmt: skip
     main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), "--last-steps", "1000", "--no-flops"])
     summary = (tmp_path / "fig" / "summary.md").read_text()
-    assert "| omnet | Pendulum-v1 | 1000 | 0.40 ± 0.10 | 0.50, 0.30 |" in summary
-    assert "| omnet | Pendulum-v1 | 2000 | 0.15 ± 0.10 | 0.25, 0.05 |" in summary
+    # the normalized bias, and Q - G itself per seed
+    assert "| omnet | Pendulum-v1 | 1000 | 0.40 ± 0.10 | 0.50, 0.30 | 75, 45 |" in summary
+    assert "| omnet | Pendulum-v1 | 2000 | 0.15 ± 0.10 | 0.25, 0.05 | 37.5, 7.5 |" in summary
     assert "| omnet | Pendulum-v1 | 3000 |" not in summary.split("Normalized value bias")[1]  # seed 1 stopped at 2000
     assert (tmp_path / "fig" / "value_bias.png").stat().st_size > 0
+
+
+def test_value_bias_figure_turns_to_a_log_scale_when_a_critic_overestimates_by_orders_of_magnitude(tmp_path):
+    from sb3_omnet.analysis.figures import SYMLOG_ABOVE, plot_value_bias
+
+    steps = np.array([1000.0, 2000.0])
+    small = {("omnet", "Humanoid-v4"): (steps, np.array([[0.1, -0.2], [0.0, 0.1]]))}
+    large = {**small, ("sinsac", "Humanoid-v4"): (steps, np.array([[3.0, 2 * SYMLOG_ABOVE], [1.0, 500.0]]))}
+    scales = []
+    for name, curves in (("small", small), ("large", large)):
+        with patch("matplotlib.axes.Axes.set_yscale") as set_yscale:
+            plot_value_bias(curves, tmp_path / name)
+        scales.append([c.args[0] for c in set_yscale.call_args_list])
+    assert scales == [[], ["symlog"]]
 
 
 def test_plot_max_timesteps_compares_runs_of_different_budgets_at_equal_steps(tmp_path):
     # "long" ran to 3000 steps (a jump at 3000), "short" to 2000: at --max-timesteps 2000 both are scored at 2000
     for seed in (0, 1):
         folder = _run(tmp_path / "runs", "long", "omnet", "Hopper-v4", seed, [[10, 10], [20, 20], [900, 900]])
-        np.savez(folder / "value_bias.npz", timesteps=np.array([1000.0, 3000.0]), normalized_mean=np.array([0.5, 9.0]))
+        np.savez(folder / "value_bias.npz", timesteps=np.array([1000.0, 3000.0]), normalized_mean=np.array([0.5, 9.0]),
+                 mean=np.array([50.0, 900.0]))  # fmt: skip
         _run(tmp_path / "runs", "short", "redq", "Hopper-v4", seed, [[10, 10], [40, 40]])
     _run(tmp_path / "runs", "late", "sac", "Hopper-v4", 0, [[5, 5]], step=2500)  # no evaluation before 2000
     main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "all"), "--last-steps", "1000", "--no-flops"])

@@ -122,7 +122,7 @@ def plot(argv: list[str]) -> None:
             written += figures.plot_statistics(entry["aggregates"], {k: np.array(v) for k, v in entry["profiles"].items()},
                                                np.array(entry["taus"]), entry["improvements"], entry["of"], out,
                                                suffix=suffix, scale=entry["scale"])  # fmt: skip
-    bias = figures.value_bias_markdown(bias_curves)
+    bias = figures.value_bias_markdown(bias_curves, figures.value_bias_curves(runs, args.max_timesteps, key="mean"))
     markdown = "\n\n".join(sections + ([bias] if bias else []))
     if curves is None:
         markdown += "\n\nThe normalized score is not defined here (a best average return <= 0): no normalized-score curves."

@@ -126,16 +126,19 @@ def plot_flops_scatter(table: dict[str, dict], flops_vs_redq: dict[str, float], 
 
 
 BiasCurves = dict[tuple[str, str], tuple[np.ndarray, np.ndarray]]
+#: the value-bias figure switches to a symmetric log scale when a normalized bias exceeds this
+SYMLOG_ABOVE = 50.0
 
 
-def value_bias_curves(runs: list[Run], max_timesteps: int | None = None) -> BiasCurves:
+def value_bias_curves(runs: list[Run], max_timesteps: int | None = None, key: str = "normalized_mean") -> BiasCurves:
     """
     :param runs: runs, those with a ``value_bias.npz`` are used
     :param max_timesteps: the last env step kept (default: all)
-    :return: per (label, env), the env steps every seed measured and the normalized bias at them, (seeds, steps)
+    :param key: the measurement: ``normalized_mean`` (Q - G over ``max(|mean G|, 10)``) or ``mean`` (Q - G)
+    :return: per (label, env), the env steps every seed measured and the bias at them, (seeds, steps)
     """
     curves: BiasCurves = {}
-    for key, group in group_runs([run for run in runs if (run.path / "value_bias.npz").is_file()]).items():
+    for group_key, group in group_runs([run for run in runs if (run.path / "value_bias.npz").is_file()]).items():
         loaded = [np.load(run.path / "value_bias.npz") for run in group]
         steps = loaded[0]["timesteps"]
         for data in loaded[1:]:
@@ -144,7 +147,7 @@ def value_bias_curves(runs: list[Run], max_timesteps: int | None = None) -> Bias
             steps = steps[steps <= max_timesteps]
         if len(steps) == 0:
             continue
-        curves[key] = steps, np.array([d["normalized_mean"][np.searchsorted(d["timesteps"], steps)] for d in loaded])
+        curves[group_key] = steps, np.array([d[key][np.searchsorted(d["timesteps"], steps)] for d in loaded])
     return curves
 
 
@@ -160,23 +163,33 @@ def plot_value_bias(curves: BiasCurves, out: str | Path) -> list[Path] | None:
             if curve_env == env:
                 _band(ax, steps, values, label)
         ax.axhline(0.0, color="black", linewidth=0.8)
+        if max(np.abs(values).max() for (_, curve_env), (_, values) in curves.items() if curve_env == env) > SYMLOG_ABOVE:
+            ax.set_yscale("symlog", linthresh=1.0)  # overestimates by orders of magnitude beside biases near 0
         ax.set(title=env, xlabel="env steps", ylabel="normalized value bias (Q - G) / |mean G|")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     return save_figure(fig, out, "value_bias")
 
 
-def value_bias_markdown(curves: BiasCurves) -> str | None:
-    """:return: the normalized value bias (:func:`value_bias_curves`) per label, env and measured env step (mean and
-    std across seeds, per seed) as markdown; ``None`` when no run measured it"""
+def value_bias_markdown(curves: BiasCurves, raw: BiasCurves | None = None) -> str | None:
+    """
+    :param curves: the normalized bias (:func:`value_bias_curves`)
+    :param raw: the bias Q - G itself (``key="mean"``), a column per seed beside the normalized one
+    :return: the value bias per label, env and measured env step (mean and std across seeds, per seed) as markdown;
+        ``None`` when no run measured it
+    """
     if not curves:
         return None
-    lines = ["Normalized value bias (Q - G) / |mean G| of the value-bias callback:", "",
-             "| label | env | env steps | bias: mean ± std across seeds | per seed |", "|---|---|---|---|---|"]  # fmt: skip
-    for (label, env), (steps, values) in curves.items():
-        for step, column in zip(steps, values.T):
+    lines = ["Normalized value bias (Q - G) / max(|mean G|, 10) of the value-bias callback (Q - G itself per seed):", "",
+             "| label | env | env steps | bias: mean ± std across seeds | per seed | Q - G per seed |",
+             "|---|---|---|---|---|---|"]  # fmt: skip
+    for key, (steps, values) in curves.items():
+        raw_values = raw[key][1] if raw is not None and key in raw else np.full_like(values, np.nan)
+        for step, column, raw_column in zip(steps, values.T, raw_values.T):
             per_seed = ", ".join(f"{v:.2f}" for v in column)
-            lines.append(f"| {label} | {env} | {int(step)} | {column.mean():.2f} ± {column.std():.2f} | {per_seed} |")
+            raw_per_seed = ", ".join(f"{v:.4g}" for v in raw_column)
+            lines.append(f"| {key[0]} | {key[1]} | {int(step)} | {column.mean():.2f} ± {column.std():.2f} | {per_seed} | "
+                         f"{raw_per_seed} |")  # fmt: skip
     return "\n".join(lines)
 
 

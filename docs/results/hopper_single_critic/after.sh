@@ -16,13 +16,7 @@ sb3-omnet diagnose "${folders[@]}" --algo "${algos[@]}" --labels "$@" --steps 10
 PLOT="$(dirname "$RUNS")/p27_plot"
 rm -rf "$PLOT"
 python $OUT/rebuild_runs.py docs/results/hopper_decisive_30k/summary.md "$PLOT" > /dev/null
-for run in "$@"; do
-  algo=${run%-s*}; seed=${run##*-s}
-  dest="$PLOT/$algo/$algo/Hopper-v4_$((seed + 1))"
-  mkdir -p "$dest/Hopper-v4"
-  cp "$RUNS/$run/evaluations.npz" "$RUNS/$run/value_bias.npz" "$RUNS/$run/Hopper-v4.zip" "$dest/"
-  cp "$RUNS/$run/Hopper-v4/args.yml" "$dest/Hopper-v4/"
-done
+bash docs/results/zoo_layout.sh "$PLOT" Hopper-v4 "$RUNS" "$@"
 sb3-omnet plot "$PLOT" -o $OUT --last-steps 10000 -max 30000
 # rliable needs two runs or more per label: the statistics again without the labels that have fewer
 sb3-omnet plot "$PLOT" -o $OUT/stats --last-steps 10000 -max 30000 --no-flops --labels omnet sac20 redq sinsac

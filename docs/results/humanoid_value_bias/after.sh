@@ -1,0 +1,13 @@
+#!/bin/bash
+# RESULTS section 7 (issue 27 part 2), after the runs: the runs' evaluations and value-bias measurements (the
+# callback's, every 2.5K env steps) copied into rl_zoo3's layout, then the figures and tables.
+#   bash docs/results/humanoid_value_bias/after.sh RUNS omnet-s0 sac20-s0 sinsac-s0
+# RUNS: the folder holding the run folders (sb3-omnet train --run-folder RUNS/<algo>-s<seed>); run from the repository
+set -eu
+RUNS=$1; shift
+OUT=docs/results/humanoid_value_bias
+PLOT="$(dirname "$RUNS")/p27h_plot"
+rm -rf "$PLOT"
+bash docs/results/zoo_layout.sh "$PLOT" Humanoid-v4 "$RUNS" "$@"
+sb3-omnet plot "$PLOT" -o $OUT --last-steps 7500 -max 20000
+rm -f $OUT/*.pdf  # the docs keep the PNGs

@@ -397,9 +397,10 @@ class BatchNormExtractor(th.nn.Module):
         return self.norm(th.flatten(obs, start_dim=1))
 
 
-@pytest.mark.parametrize("name", ["omnet", "sac20"])
+@pytest.mark.parametrize("name", ["omnet", "sac20", "droq"])
 def test_batch_norm_statistics_are_copied_to_the_target_critic(name):
-    """As SB3's SAC: the running statistics are copied at each target update, even with tau=0."""
+    """As SB3's SAC: the running statistics are copied at each target update, even with tau=0, after every forward
+    pass of the critic in training mode (DroQ's actor update comes after its critic's step)."""
     model = tiny(OURS[name], tau=0.0, policy_kwargs=dict(features_extractor_class=BatchNormExtractor))
     model.learn(40)
     critic, target = model.critic.features_extractor.norm, model.critic_target.features_extractor.norm

@@ -567,11 +567,10 @@ class EnsembleSAC(SAC):
             if actor_update_due[step] and not after_critic:
                 with phase(ACTOR_STEP):
                     self._optimizer_step(self.actor.optimizer, self.actor.mlp, draw.actor)
-            if (self._n_updates + step + 1) % self.target_update_interval == 0:
+            target_due = (self._n_updates + step + 1) % self.target_update_interval == 0
+            if target_due:
                 with phase(POLYAK):
                     fused_polyak_update(self._critic_params, self._target_params, self.tau)
-                    if self._batch_norm_stats:  # copied (tau = 1), as SB3's SAC does
-                        fused_polyak_update(self._batch_norm_stats, self._batch_norm_stats_target, 1.0)
 
             # DroQ's order: the actor learns after the critic's step and the Polyak update, on a minibatch of its own
             if actor_update_due[step] and after_critic:
@@ -579,6 +578,11 @@ class EnsembleSAC(SAC):
                 self._actor_update(_at(batches.actor_observations, sum(actor_update_due[:step])), draw.actor, step, record)
                 with phase(ACTOR_STEP):
                     self._optimizer_step(self.actor.optimizer, self.actor.mlp, draw.actor)
+            # batch-norm running statistics (a features extractor's) copied (tau = 1) as SB3's SAC does, at the end of
+            # the step: after every forward pass of the critic in training mode, the actor's in DroQ's order included
+            if target_due and self._batch_norm_stats:
+                with phase(POLYAK):
+                    fused_polyak_update(self._batch_norm_stats, self._batch_norm_stats_target, 1.0)
 
         self._count_updates(draws, record)
         self._n_updates += gradient_steps

@@ -154,6 +154,21 @@ def test_the_fixed_scale_is_refused_where_an_env_has_no_reference_and_its_random
     assert random_return("Hopper-v4") == pytest.approx(REFERENCES["Hopper-v4"].random, abs=0.05)
 
 
+def test_the_fixed_scale_stands_where_the_papers_is_undefined(tmp_path):
+    # Ant-v4 early on: every label below 0, so no paper-scale score; the fixed scale still places them above random
+    for seed in range(2):
+        _run(tmp_path / "runs", "omnet", "omnet", "Ant-v4", seed, [[-60, -60], [-40, -40]])
+        _run(tmp_path / "runs", "sac20", "sac20", "Ant-v4", seed, [[-60, -60], [-50, -50]])
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), "--last-steps", "1000", "--no-flops"])
+    data = json.loads((tmp_path / "fig" / "summary.json").read_text())
+    ant = REFERENCES["Ant-v4"]
+    assert data["rliable"] is None
+    expected = (-40 - ant.random) / (ant.reference - ant.random)
+    assert data["rliable_fixed_scale"]["aggregates"]["omnet"]["mean"][0] == pytest.approx(expected)
+    summary = (tmp_path / "fig" / "summary.md").read_text()
+    assert summary.index("a fixed scale") < summary.index("Evaluation returns:")
+
+
 def test_plot_command_writes_figures_and_the_tables_behind_them(tmp_path, capsys):
     for seed in (0, 1):
         _run(tmp_path / "runs", "omnet", "omnet", "Pendulum-v1", seed, [[-900, -900], [-150 - seed, -150 - seed]])

@@ -116,9 +116,11 @@ def plot(argv: list[str]) -> None:
     stats = _rliable_statistics(groups, runs, args.last_steps, paper_scale, "the paper's scale (1: the best label's average)")
     fixed_name = f"a fixed scale {reference.FIXED_SCALE}"
     fixed = _rliable_statistics(groups, runs, args.last_steps, reference.fixed_scale(envs), fixed_name, improvements=False)
-    for position, (entry, suffix) in enumerate(((stats, ""), (fixed, "_fixed"))):
+    position = 2  # the rliable tables come before the returns
+    for entry, suffix in ((stats, ""), (fixed, "_fixed")):
         if entry is not None:
-            sections.insert(2 + position, entry.pop("markdown"))
+            sections.insert(position, entry.pop("markdown"))
+            position += 1
             written += figures.plot_statistics(entry["aggregates"], {k: np.array(v) for k, v in entry["profiles"].items()},
                                                np.array(entry["taus"]), entry["improvements"], entry["of"], out,
                                                suffix=suffix, scale=entry["scale"])  # fmt: skip

@@ -165,7 +165,7 @@ def plot_value_bias(curves: BiasCurves, out: str | Path) -> list[Path] | None:
         ax.axhline(0.0, color="black", linewidth=0.8)
         if max(np.abs(values).max() for (_, curve_env), (_, values) in curves.items() if curve_env == env) > SYMLOG_ABOVE:
             ax.set_yscale("symlog", linthresh=1.0)  # overestimates by orders of magnitude beside biases near 0
-        ax.set(title=env, xlabel="env steps", ylabel="normalized value bias (Q - G) / |mean G|")
+        ax.set(title=env, xlabel="env steps", ylabel="normalized value bias (Q - G) / max(|mean G|, 10)")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     return save_figure(fig, out, "value_bias")

@@ -381,7 +381,7 @@ class EnsembleSAC(SAC):
         # parameter lists for the fused Polyak update (masks are buffers: identical in both, never averaged)
         self._target_params: list[th.Tensor] = list(self.critic_target.parameters())
         self._critic_params: list[th.Tensor] = list(self.critic.parameters())
-        # batch-norm running statistics (a features extractor's) are copied to the target at each Polyak update, as SB3
+        # batch-norm running statistics (a features extractor's), copied to the target at each target update, as SB3
         self._batch_norm_stats = get_parameters_by_name(self.critic, ["running_"])
         self._batch_norm_stats_target = get_parameters_by_name(self.critic_target, ["running_"])
         self.critic_update_counts = th.zeros(n_members, dtype=th.long, device=self.device)

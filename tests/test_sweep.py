@@ -134,8 +134,9 @@ def test_local_sweep_is_idempotent_and_reports_a_failing_trial(tmp_path):
 
 def test_a_killed_sweep_continues_its_trial_from_the_checkpoint(tmp_path):
     folder = tmp_path / "sweep"
-    tiny = "--save-freq 200 --eval-freq 600 --eval-episodes 2"
-    args = ["--algos", "omnet", "--envs", "Pendulum-v1", "-n", "1200", "--set", "learning_starts=100", "--set",
+    # checkpoints every 200 steps, the kill at the first: the 2200 steps left keep attempt 1 from ending before the kill
+    tiny = "--save-freq 200 --eval-freq 1200 --eval-episodes 2"
+    args = ["--algos", "omnet", "--envs", "Pendulum-v1", "-n", "2400", "--set", "learning_starts=100", "--set",
             "gradient_steps=2", "--train-args", tiny, "-f", str(folder)]  # fmt: skip
     command = [sys.executable, "-m", "sb3_omnet", "sweep", *args, "--no-progress", "--num-cpus", "1"]
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
@@ -150,6 +151,10 @@ def test_a_killed_sweep_continues_its_trial_from_the_checkpoint(tmp_path):
         os.kill(worker, signal.SIGKILL)
     process.wait()
     deadline = time.time() + 30
+    while _proc_state(worker) not in ("gone", "Z") and time.time() < deadline:  # dead, reaped or not
+        time.sleep(0.5)
+    assert not (run / "Pendulum-v1.zip").exists(), "attempt 1 ended before the kill: nothing left to resume"
+    deadline = time.time() + 30
     while time.time() < deadline and "interrupted" not in _status(folder):
         time.sleep(0.5)
     assert "1 interrupted" in _status(folder)
@@ -157,10 +162,18 @@ def test_a_killed_sweep_continues_its_trial_from_the_checkpoint(tmp_path):
     again = _sweep(*args)
     assert again.returncode == 0, again.stderr
     log = (run / "train.log").read_text()
-    assert "=== attempt 2" in log and "--resume" in log.split("=== attempt 2")[1].splitlines()[0]
+    assert "=== attempt 2" in log, (again.stdout, again.stderr[-3000:], log[-3000:])
+    assert "--resume" in log.split("=== attempt 2")[1].splitlines()[0]
     assert "Resuming at step" in log
     with np.load(run / "evaluations.npz") as data:
-        assert list(data["timesteps"]) == [600, 1200]
+        assert list(data["timesteps"]) == [1200, 2400]
+
+
+def _proc_state(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except (OSError, IndexError):
+        return "gone"
 
 
 def _status(folder: Path) -> str:

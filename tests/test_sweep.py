@@ -15,7 +15,7 @@ import yaml
 
 from sb3_omnet.sweeps.grid import GRIDS_DIR, GridError, expand, load_grid
 from sb3_omnet.sweeps.runner import grid_copies, save_grid
-from sb3_omnet.sweeps.trials import write_state
+from sb3_omnet.sweeps.trials import _alive, write_state
 
 
 def test_expand_grid_labels_folders_and_policy_kwargs():
@@ -151,7 +151,7 @@ def test_a_killed_sweep_continues_its_trial_from_the_checkpoint(tmp_path):
         os.kill(worker, signal.SIGKILL)
     process.wait()
     deadline = time.time() + 30
-    while _proc_state(worker) not in ("gone", "Z") and time.time() < deadline:  # dead, reaped or not
+    while _alive(worker) and time.time() < deadline:  # until dead (reaped or a zombie)
         time.sleep(0.5)
     assert not (run / "Pendulum-v1.zip").exists(), "attempt 1 ended before the kill: nothing left to resume"
     deadline = time.time() + 30
@@ -167,13 +167,6 @@ def test_a_killed_sweep_continues_its_trial_from_the_checkpoint(tmp_path):
     assert "Resuming at step" in log
     with np.load(run / "evaluations.npz") as data:
         assert list(data["timesteps"]) == [1200, 2400]
-
-
-def _proc_state(pid: int) -> str:
-    try:
-        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except (OSError, IndexError):
-        return "gone"
 
 
 def _status(folder: Path) -> str:

@@ -198,13 +198,14 @@ def test_plot_names_a_relative_folder_as_given(tmp_path, monkeypatch):
 def test_plot_tabulates_the_value_bias_on_the_steps_every_seed_measured(tmp_path):
     for seed, (steps, bias) in enumerate((([1000, 2000, 3000], [0.5, 0.25, 0.1]), ([1000, 2000], [0.3, 0.05]))):
         folder = _run(tmp_path / "runs", "omnet", "omnet", "Pendulum-v1", seed, [[-900, -900], [-150, -150]])
-        np.savez(folder / "value_bias.npz", timesteps=np.array(steps, dtype=float), normalized_mean=np.array(bias),
-                 mean=np.array(bias) * 150.0)  # fmt: skip
+        # seed 1's file keeps only the normalized bias (a folder rebuilt from a committed table): its Q - G is unknown
+        raw = {"mean": np.array(bias) * 150.0} if seed == 0 else {}
+        np.savez(folder / "value_bias.npz", timesteps=np.array(steps, dtype=float), normalized_mean=np.array(bias), **raw)
     main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), "--last-steps", "1000", "--no-flops"])
     summary = (tmp_path / "fig" / "summary.md").read_text()
     # the normalized bias, and Q - G itself per seed
-    assert "| omnet | Pendulum-v1 | 1000 | 0.40 ± 0.10 | 0.50, 0.30 | 75, 45 |" in summary
-    assert "| omnet | Pendulum-v1 | 2000 | 0.15 ± 0.10 | 0.25, 0.05 | 37.5, 7.5 |" in summary
+    assert "| omnet | Pendulum-v1 | 1000 | 0.40 ± 0.10 | 0.50, 0.30 | 75, nan |" in summary
+    assert "| omnet | Pendulum-v1 | 2000 | 0.15 ± 0.10 | 0.25, 0.05 | 37.5, nan |" in summary
     assert "| omnet | Pendulum-v1 | 3000 |" not in summary.split("Normalized value bias")[1]  # seed 1 stopped at 2000
     assert (tmp_path / "fig" / "value_bias.png").stat().st_size > 0
 
@@ -253,9 +254,12 @@ def test_plot_flops_scatter_counts_the_saved_models(tmp_path):
     root = tmp_path / "runs"
     for label, algo in (("omnet", "omnet"), ("redq", "redq")):
         folder = _run(root, label, algo, "Pendulum-v1", 0, [[10, 10], [20 if algo == "omnet" else 30] * 2])
+        if algo == "omnet":  # seed 0 kept no model (a folder rebuilt from a committed table): seed 1's is counted
+            folder = _run(root, label, algo, "Pendulum-v1", 1, [[10, 10], [20, 20]])
         model = sb3_omnet.ALGORITHMS[algo]("MlpPolicy", "Pendulum-v1", buffer_size=1000, seed=0)
         model.save(folder / "Pendulum-v1.zip")
-    main(["plot", str(root), "-o", str(tmp_path / "fig"), "--last-steps", "1000"])
+    assert not (group_runs(find_runs(root))[("omnet", "Pendulum-v1")][0].path / "Pendulum-v1.zip").exists()
+    main(["plot", str(root), "-o", str(tmp_path / "fig"), "--last-steps", "1000", "-max", "2000"])
     data = json.loads((tmp_path / "fig" / "summary.json").read_text())
     assert data["flops_vs_redq"]["redq"] == pytest.approx(1.0)
     assert 0.1 < data["flops_vs_redq"]["omnet"] < 0.35  # one critic against ten

@@ -127,6 +127,15 @@ def test_diagnose_reports_each_checkpoint_on_its_replay_buffer(trained, tmp_path
     assert labels == [os.path.relpath(run, tmp_path / "d"), "logs/omnet/Pendulum-v1_1"]
     failed = cli("diagnose", str(run), str(run), "--algo", "omnet", "sac20", "omnet", cwd=trained, check=False)
     assert failed.returncode == 2 and "--algo: give one value per run (2)" in failed.stderr
+    # --append keeps the runs already in the output folder (their folders may be gone); a run given again is replaced
+    kept = json.loads((tmp_path / "diagnostics.json").read_text())
+    kept["gone"] = kept.pop("b")
+    (tmp_path / "diagnostics.json").write_text(json.dumps(kept))
+    again = [str(run), "--labels", "a", "--steps", "200", "--n", "8", "-o", str(tmp_path), "--append"]
+    table = cli("diagnose", *again, cwd=trained).stdout
+    assert "| 200 | a |" in table and "| 400 | a |" not in table and "| 400 | gone |" in table
+    assert json.loads((tmp_path / "diagnostics.json").read_text())["gone"] == kept["gone"]
+    assert (tmp_path / "diagnostics.md").read_text().strip() == table.strip()
 
 
 def test_value_bias_measures_each_checkpoint_afterwards(trained, tmp_path):

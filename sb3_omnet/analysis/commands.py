@@ -87,9 +87,10 @@ def plot(argv: list[str]) -> None:
     if not args.no_flops:  # each label's FLOPs per iteration relative to REDQ's on the same env, averaged over envs
         counted: dict[tuple[str, str], float] = {}
         for key, group in groups.items():
-            model = _model_file(group[0])
-            if model is not None:
-                counted[key] = flops_of_saved_model(model, group[0].algo)
+            # the first seed that kept a model: folders rebuilt from committed tables have none
+            saved = next(((run, model) for run in group if (model := _model_file(run)) is not None), None)
+            if saved is not None:
+                counted[key] = flops_of_saved_model(saved[1], saved[0].algo)
         redq: dict[str, float] = {}  # REDQ as run here (its first label), else REDQ with the paper's settings
         for (label, env), value in counted.items():
             if groups[(label, env)][0].algo == "redq":
@@ -351,11 +352,17 @@ def diagnose(argv: list[str]) -> None:
         "sb3-omnet diagnose", "Policy diagnostics of runs' checkpoints, on their replay buffers.", " and a replay buffer"
     )
     parser.add_argument("--n", type=int, default=2560, help="observations per checkpoint (default: 2560)")
+    parser.add_argument(
+        "--append", action="store_true", help="keep the runs already in <out>/diagnostics.json (a run given again is replaced)"
+    )
     args = parser.parse_args(argv)
     runs, out = _checkpoint_runs(args)
     if args.n < 2:
         raise CommandError(f"--n={args.n} is not allowed: use an int >= 2")
-    results = {}
+    results: dict[str, dict[int, dict[str, float]]] = {}
+    if args.append and (out / "diagnostics.json").is_file():  # the rows of runs whose folders may be gone
+        earlier = json.loads((out / "diagnostics.json").read_text())
+        results = {label: {int(step): values for step, values in by_step.items()} for label, by_step in earlier.items()}
     for run, algo, label in runs:
         algorithm = sb3_omnet.ALGORITHMS.get(algo)
         if algorithm is None or not issubclass(algorithm, EnsembleSAC):

@@ -147,7 +147,10 @@ def value_bias_curves(runs: list[Run], max_timesteps: int | None = None, key: st
             steps = steps[steps <= max_timesteps]
         if len(steps) == 0:
             continue
-        curves[group_key] = steps, np.array([d[key][np.searchsorted(d["timesteps"], steps)] for d in loaded])
+        # files without the key (folders rebuilt from tables that kept only the normalized bias) give NaN
+        unknown = np.full(len(steps), np.nan)
+        picked = [d[key][np.searchsorted(d["timesteps"], steps)] if key in d.files else unknown for d in loaded]
+        curves[group_key] = steps, np.array(picked)
     return curves
 
 

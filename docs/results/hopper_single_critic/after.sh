@@ -1,8 +1,9 @@
 #!/bin/bash
 # RESULTS section 6 (issue 27 part 1), after the runs: the value bias and the policy diagnostics from the checkpoints,
-# then the figures and tables beside OMNet, SAC-20 and REDQ (rebuilt from section 5f's committed tables).
-#   bash docs/results/hopper_single_critic/after.sh RUNS sinsac-s0 sinsac-s1 sindroq-s0
-# RUNS: the folder holding the run folders (sb3-omnet train --run-folder RUNS/<algo>-s<seed>); run from the repository
+# then the figures and tables beside the earlier runs, whose folders are gone: OMNet, SAC-20 and REDQ (section 5f),
+# Sin-SAC seeds 0-2 and Sin-DroQ seed 0, rebuilt from earlier_runs.md (their diagnostics stay in diagnostics.json).
+#   bash docs/results/hopper_single_critic/after.sh RUNS sindroq-s1 sindroq-s2
+# RUNS: the folder holding the new run folders (sb3-omnet train --run-folder RUNS/<algo>-s<seed>); run from the repository
 set -eu
 RUNS=$1; shift
 OUT=docs/results/hopper_single_critic
@@ -12,13 +13,12 @@ for run in "$@"; do
 done
 folders=(); algos=()
 for run in "$@"; do folders+=("$RUNS/$run"); algos+=("${run%-s*}"); done
-sb3-omnet diagnose "${folders[@]}" --algo "${algos[@]}" --labels "$@" --steps 10000 20000 30000 -o $OUT
+sb3-omnet diagnose "${folders[@]}" --algo "${algos[@]}" --labels "$@" --steps 10000 20000 30000 -o $OUT --append
 PLOT="$(dirname "$RUNS")/p27_plot"
 rm -rf "$PLOT"
-python $OUT/rebuild_runs.py docs/results/hopper_decisive_30k/summary.md "$PLOT" > /dev/null
+python $OUT/rebuild_runs.py $OUT/earlier_runs.md "$PLOT" > /dev/null
 bash docs/results/zoo_layout.sh "$PLOT" Hopper-v4 "$RUNS" "$@"
 sb3-omnet plot "$PLOT" -o $OUT --last-steps 10000 -max 30000
-# rliable needs two runs or more per label: the statistics again without the labels that have fewer
-sb3-omnet plot "$PLOT" -o $OUT/stats --last-steps 10000 -max 30000 --no-flops --labels omnet sac20 redq sinsac
+sb3-omnet plot "$PLOT" -o $OUT/stats --last-steps 10000 -max 30000 --no-flops
 rm -f $OUT/stats/*.pdf
 rm -f $OUT/*.pdf  # the docs keep the PNGs

@@ -1,4 +1,5 @@
-"""What the repository ships for readers: no file under docs/ or benchmarks/results/ names a machine's absolute path."""
+"""What the repository ships for readers: no file under docs/ or benchmarks/results/ names a machine's absolute path, and
+every link to a heading of a markdown file finds it."""
 
 import re
 from pathlib import Path
@@ -31,3 +32,37 @@ def test_the_pattern_finds_machine_paths_and_nothing_else():
 def test_no_shipped_file_names_a_machines_absolute_path(path):
     found = MACHINE_PATH.findall(path.read_text(errors="replace"))
     assert not found, f"{path.relative_to(ROOT)} names {found[:3]}: write paths as given or relative to the output folder"
+
+
+#: a markdown link's target: a file (optional) and an anchor
+LINK = re.compile(r"\]\(([^)\s#]*)#([^)\s]+)\)")
+
+
+def _anchors(markdown: str) -> set[str]:
+    """GitHub's anchors of a markdown file's headings: lower case, punctuation dropped, spaces as hyphens, repeats numbered"""
+    seen: dict[str, int] = {}
+    anchors = set()
+    in_code = False
+    for line in markdown.splitlines():
+        in_code ^= line.startswith("```")
+        if in_code or not line.startswith("#"):
+            continue
+        slug = re.sub(r"[^\w\- ]", "", line.lstrip("#").strip().lower()).replace(" ", "-")
+        anchors.add(slug if slug not in seen else f"{slug}-{seen[slug]}")
+        seen[slug] = seen.get(slug, 0) + 1
+    return anchors
+
+
+def test_anchors_follow_githubs_headings():
+    text = "# A\n## 5f. REDQ beside SAC-20 (2 seeds): the three\n```\n# not a heading\n```\n## A\n"
+    assert _anchors(text) == {"a", "5f-redq-beside-sac-20-2-seeds-the-three", "a-1"}
+
+
+@pytest.mark.parametrize("path", [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))], ids=lambda p: p.name)
+def test_every_link_to_a_heading_finds_it(path):
+    broken = []
+    for target, anchor in LINK.findall(path.read_text()):
+        linked = (path.parent / target) if target else path
+        if linked.suffix == ".md" and anchor not in _anchors(linked.read_text()):
+            broken.append(f"{target}#{anchor}")
+    assert broken == []

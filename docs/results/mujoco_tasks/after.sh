@@ -1,0 +1,24 @@
+#!/bin/bash
+# RESULTS section 8 (issue 30), after one env's runs (run.sh): the value bias and the policy diagnostics from the
+# checkpoints, then that env's figures and tables in docs/results/mujoco_tasks/<ENV>.
+#   bash docs/results/mujoco_tasks/after.sh RUNS ENV omnet-s0 omnet-s1 omnet-s2 sac20-s0 sac20-s1 sac20-s2
+# RUNS as given to run.sh; run from the repository. STEPS overrides the checkpoints measured (default 10K to 30K),
+# TABLE_STEPS the env steps of the returns table (default every 5K to the last of STEPS).
+set -eu
+RUNS=$1; ENV=$2; shift 2
+OUT=docs/results/mujoco_tasks/$ENV
+STEPS=${STEPS:-10000 15000 20000 25000 30000}
+LAST=${STEPS##* }
+TABLE_STEPS=${TABLE_STEPS:-$(seq 5000 5000 "$LAST")}
+folders=(); algos=()
+for run in "$@"; do
+  folder="$RUNS/$ENV/$run"
+  [ -f "$folder/value_bias.npz" ] || sb3-omnet value-bias "$folder" --algo "${run%-s*}" --steps $STEPS -o "$RUNS/$ENV/vb_$run"
+  folders+=("$folder"); algos+=("${run%-s*}")
+done
+sb3-omnet diagnose "${folders[@]}" --algo "${algos[@]}" --labels "$@" --steps $STEPS -o "$OUT" --append
+PLOT="$RUNS/plot_$ENV"
+rm -rf "$PLOT"
+bash docs/results/zoo_layout.sh "$PLOT" "$ENV" "$RUNS/$ENV" "$@"
+sb3-omnet plot "$PLOT" -o "$OUT" --last-steps 7500 -max "$LAST" --steps $TABLE_STEPS
+rm -f "$OUT"/*.pdf  # the docs keep the PNGs

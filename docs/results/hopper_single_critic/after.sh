@@ -19,6 +19,4 @@ rm -rf "$PLOT"
 python $OUT/rebuild_runs.py $OUT/earlier_runs.md "$PLOT" > /dev/null
 bash docs/results/zoo_layout.sh "$PLOT" Hopper-v4 "$RUNS" "$@"
 sb3-omnet plot "$PLOT" -o $OUT --last-steps 10000 -max 30000
-sb3-omnet plot "$PLOT" -o $OUT/stats --last-steps 10000 -max 30000 --no-flops
-rm -f $OUT/stats/*.pdf
 rm -f $OUT/*.pdf  # the docs keep the PNGs

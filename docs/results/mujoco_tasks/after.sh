@@ -3,13 +3,14 @@
 # checkpoints, then that env's figures and tables in docs/results/mujoco_tasks/<ENV>.
 #   bash docs/results/mujoco_tasks/after.sh RUNS ENV omnet-s0 omnet-s1 omnet-s2 sac20-s0 sac20-s1 sac20-s2
 # RUNS as given to run.sh; run from the repository. STEPS overrides the checkpoints measured (default 10K to 30K),
-# TABLE_STEPS the env steps of the returns table (default every 5K to the last of STEPS).
+# TABLE_STEPS the env steps of the returns table (default every evaluation: what rebuild_runs.py needs). EARLIER: a committed
+# summary.md whose runs' folders are gone (an earlier session's seeds): they are rebuilt from its per-seed tables
+# (rebuild_runs.py) and plotted beside the runs given; their diagnostics stay in <ENV>/diagnostics.json.
 set -eu
 RUNS=$1; ENV=$2; shift 2
 OUT=docs/results/mujoco_tasks/$ENV
 STEPS=${STEPS:-10000 15000 20000 25000 30000}
 LAST=${STEPS##* }
-TABLE_STEPS=${TABLE_STEPS:-$(seq 5000 5000 "$LAST")}
 folders=(); algos=()
 for run in "$@"; do
   folder="$RUNS/$ENV/$run"
@@ -19,6 +20,7 @@ done
 sb3-omnet diagnose "${folders[@]}" --algo "${algos[@]}" --labels "$@" --steps $STEPS -o "$OUT" --append
 PLOT="$RUNS/plot_$ENV"
 rm -rf "$PLOT"
+if [ -n "${EARLIER:-}" ]; then python docs/results/hopper_single_critic/rebuild_runs.py "$EARLIER" "$PLOT" > /dev/null; fi
 bash docs/results/zoo_layout.sh "$PLOT" "$ENV" "$RUNS/$ENV" "$@"
-sb3-omnet plot "$PLOT" -o "$OUT" --last-steps 7500 -max "$LAST" --steps $TABLE_STEPS
+sb3-omnet plot "$PLOT" -o "$OUT" --last-steps 7500 -max "$LAST" ${TABLE_STEPS:+--steps $TABLE_STEPS}
 rm -f "$OUT"/*.pdf  # the docs keep the PNGs

@@ -16,7 +16,7 @@ for run in "$@"; do folders+=("$RUNS/$run"); algos+=("${run%-s*}"); done
 sb3-omnet diagnose "${folders[@]}" --algo "${algos[@]}" --labels "$@" --steps 10000 20000 30000 -o $OUT --append
 PLOT="$(dirname "$RUNS")/p27_plot"
 rm -rf "$PLOT"
-python $OUT/rebuild_runs.py $OUT/earlier_runs.md "$PLOT" > /dev/null
+python docs/results/rebuild_runs.py $OUT/earlier_runs.md "$PLOT" > /dev/null
 bash docs/results/zoo_layout.sh "$PLOT" Hopper-v4 "$RUNS" "$@"
 sb3-omnet plot "$PLOT" -o $OUT --last-steps 10000 -max 30000
 rm -f $OUT/*.pdf  # the docs keep the PNGs

@@ -10,7 +10,7 @@ PLOT=$1
 OUT=docs/results/mujoco_tasks/across
 rm -rf "$PLOT"
 for summary in docs/results/hopper_decisive_30k/summary.md docs/results/mujoco_tasks/{Walker2d-v4,Ant-v4}/summary.md; do
-  python docs/results/hopper_single_critic/rebuild_runs.py "$summary" "$PLOT" > /dev/null
+  python docs/results/rebuild_runs.py "$summary" "$PLOT" > /dev/null
 done
 sb3-omnet plot "$PLOT" -o "$OUT" --last-steps 7500 -max 30000 --labels omnet sac20 --no-flops
 rm -f "$OUT"/*.pdf  # the docs keep the PNGs

@@ -20,7 +20,7 @@ done
 sb3-omnet diagnose "${folders[@]}" --algo "${algos[@]}" --labels "$@" --steps $STEPS -o "$OUT" --append
 PLOT="$RUNS/plot_$ENV"
 rm -rf "$PLOT"
-if [ -n "${EARLIER:-}" ]; then python docs/results/hopper_single_critic/rebuild_runs.py "$EARLIER" "$PLOT" > /dev/null; fi
+if [ -n "${EARLIER:-}" ]; then python docs/results/rebuild_runs.py "$EARLIER" "$PLOT" > /dev/null; fi
 bash docs/results/zoo_layout.sh "$PLOT" "$ENV" "$RUNS/$ENV" "$@"
 sb3-omnet plot "$PLOT" -o "$OUT" --last-steps 7500 -max "$LAST" ${TABLE_STEPS:+--steps $TABLE_STEPS}
 rm -f "$OUT"/*.pdf  # the docs keep the PNGs

@@ -5,7 +5,7 @@ runs whose folders are gone: ``evaluations.npz`` holding each seed's mean return
 runs, so later runs can be compared with earlier ones at equal env steps; the per-episode returns are lost (every
 episode of an evaluation holds the mean).
 
-    python docs/results/hopper_single_critic/rebuild_runs.py docs/results/hopper_decisive_30k/summary.md runs/rebuilt
+    python docs/results/rebuild_runs.py docs/results/hopper_decisive_30k/summary.md runs/rebuilt
 """
 
 import re

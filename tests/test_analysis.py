@@ -137,6 +137,10 @@ def test_plot_writes_the_rliable_statistics(tmp_path):
             "omnet",
         ]
     )
+    assert (
+        "No rliable statistics on the paper's scale (1: the best label's average): fewer than two labels ran on every env"
+        in (tmp_path / "one" / "summary.md").read_text()
+    )
     for seed in (1, 2):
         for label in ("omnet", "redq"):
             for env in ("Hopper-v4", "Walker2d-v4"):
@@ -145,6 +149,26 @@ def test_plot_writes_the_rliable_statistics(tmp_path):
     main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "single"), "--last-steps", "1000", "--no-flops"])
     assert json.loads((tmp_path / "single" / "summary.json").read_text())["rliable"] is None
     assert not (tmp_path / "single" / "aggregate_metrics.png").exists()
+    summary = (tmp_path / "single" / "summary.md").read_text()
+    for scale in ("the paper's scale", "a fixed scale"):
+        assert f"No rliable statistics on {scale}" in summary
+    assert "one run only of omnet on Hopper-v4, omnet on Walker2d-v4, redq on Hopper-v4, redq on Walker2d-v4" in summary
+
+
+def test_plot_says_which_env_has_too_few_runs_for_the_statistics(tmp_path):
+    # three seeds on Hopper, one on Walker2d (a batch half done): rliable needs as many runs on every env
+    for seed in range(3):
+        for label in ("omnet", "sac20"):
+            if seed == 0:
+                _run(tmp_path / "runs", label, label, "Walker2d-v4", seed, [[0, 0], [50 + seed, 50 + seed]])
+            _run(tmp_path / "runs", label, label, "Hopper-v4", seed, [[0, 0], [100 + seed, 100 + seed]])
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), "--last-steps", "1000", "--no-flops"])
+    summary = (tmp_path / "fig" / "summary.md").read_text()
+    (line,) = [line for line in summary.splitlines() if line.startswith("No rliable statistics on the paper's scale")]
+    # Hopper's three seeds are not blamed
+    assert line.endswith(": one run only of omnet on Walker2d-v4, sac20 on Walker2d-v4, and a bootstrap over one run has "
+                         "nothing to say.")  # fmt: skip
+    assert summary.index("No rliable statistics") < summary.index("Evaluation returns:")
 
 
 def test_the_fixed_scale_is_refused_where_an_env_has_no_reference_and_its_random_returns_are_measured():
@@ -163,6 +187,10 @@ def test_the_fixed_scale_stands_where_the_papers_is_undefined(tmp_path):
     data = json.loads((tmp_path / "fig" / "summary.json").read_text())
     ant = REFERENCES["Ant-v4"]
     assert data["rliable"] is None
+    assert (
+        "No rliable statistics on the paper's scale (1: the best label's average): it is not defined here (a best "
+        "average return <= 0)." in (tmp_path / "fig" / "summary.md").read_text()
+    )
     expected = (-40 - ant.random) / (ant.reference - ant.random)
     assert data["rliable_fixed_scale"]["aggregates"]["omnet"]["mean"][0] == pytest.approx(expected)
     summary = (tmp_path / "fig" / "summary.md").read_text()

@@ -114,14 +114,16 @@ def plot(argv: list[str]) -> None:
     envs = sorted({env for _, env in groups})
     best = {env: max(entry["raw"][env] for entry in table.values() if env in entry["raw"]) for env in envs}
     paper_scale = None if any(b <= 0 for b in best.values()) else {env: (0.0, b) for env, b in best.items()}
-    stats = _rliable_statistics(groups, runs, args.last_steps, paper_scale, "the paper's scale (1: the best label's average)")
+    paper_name = "the paper's scale (1: the best label's average)"
+    stats = _rliable_statistics(groups, runs, args.last_steps, paper_scale, paper_name, "a best average return <= 0")
     fixed_name = f"a fixed scale {reference.FIXED_SCALE}"
-    fixed = _rliable_statistics(groups, runs, args.last_steps, reference.fixed_scale(envs), fixed_name, improvements=False)
-    position = 2  # the rliable tables come before the returns
+    fixed = _rliable_statistics(groups, runs, args.last_steps, reference.fixed_scale(envs), fixed_name,
+                                "an env without a reference", improvements=False)  # fmt: skip
+    position = 2  # the rliable tables (or why there are none) come before the returns
     for entry, suffix in ((stats, ""), (fixed, "_fixed")):
-        if entry is not None:
-            sections.insert(position, entry.pop("markdown"))
-            position += 1
+        sections.insert(position, entry if isinstance(entry, str) else entry.pop("markdown"))
+        position += 1
+        if not isinstance(entry, str):
             written += figures.plot_statistics(entry["aggregates"], {k: np.array(v) for k, v in entry["profiles"].items()},
                                                np.array(entry["taus"]), entry["improvements"], entry["of"], out,
                                                suffix=suffix, scale=entry["scale"])  # fmt: skip
@@ -129,7 +131,8 @@ def plot(argv: list[str]) -> None:
     markdown = "\n\n".join(sections + ([bias] if bias else []))
     if curves is None:
         markdown += "\n\nThe normalized score is not defined here (a best average return <= 0): no normalized-score curves."
-    data = {"normalized_scores": table, "flops_vs_redq": flops, "rliable": stats, "rliable_fixed_scale": fixed,
+    data = {"normalized_scores": table, "flops_vs_redq": flops, "rliable": None if isinstance(stats, str) else stats,
+            "rliable_fixed_scale": None if isinstance(fixed, str) else fixed,
             "runs": [shown(r.path, out) for r in runs]}  # fmt: skip
     _write(out, "summary", markdown, data)
     print(markdown)
@@ -151,26 +154,32 @@ def _rliable_statistics(
     last_steps: int,
     scale: dict[str, tuple[float, float]] | None,
     name: str,
+    undefined: str,
     improvements: bool = True,
-) -> dict[str, Any] | None:
+) -> dict[str, Any] | str:
     """
     rliable's statistics of the normalized scores (:mod:`sb3_omnet.analysis.statistics`), with the probability of
-    improvement of the OMNet label (the first whose algorithm is ``omnet``) over each other; ``None`` where the scale is
-    not defined (``scale`` None), fewer than two labels cover every env, or a label has a single run per env (its
-    intervals would have zero width).
+    improvement of the OMNet label (the first whose algorithm is ``omnet``) over each other.
 
-    :param scale: per env, the returns that score 0 and 1
+    :param scale: per env, the returns that score 0 and 1; ``None`` where the scale is not defined
     :param name: the scale, in words
+    :param undefined: why ``scale`` can be ``None``, in words
     :param improvements: whether to estimate the probabilities of improvement (a per-env increasing change of scale
         leaves them as they are, so one scale is enough)
+    :return: the statistics, or the sentence saying why there are none: the scale is not defined, fewer than two
+        labels cover every env, or a label has a single run on an env (its intervals would have zero width)
     """
     from sb3_omnet.analysis import statistics
 
+    missing = f"No rliable statistics on {name}:"
     if scale is None:
-        return None
+        return f"{missing} it is not defined here ({undefined})."
     matrices, envs = statistics.score_matrices(groups, last_steps, scale)
-    if len(matrices) < 2 or min(len(m) for m in matrices.values()) < 2:  # one run per label: a bootstrap has nothing to say
-        return None
+    if len(matrices) < 2:
+        return f"{missing} fewer than two labels ran on every env ({', '.join(envs)})."
+    single = sorted(f"{label} on {env}" for (label, env), group in groups.items() if label in matrices and len(group) < 2)
+    if single:  # rliable takes as many runs of a label on each env as the env where it has the fewest
+        return f"{missing} one run only of {', '.join(single)}, and a bootstrap over one run has nothing to say."
     of = next((r.label for r in runs if r.algo == "omnet" and r.label in matrices), None)
     taus = np.linspace(0.0, 1.25, 51)
     aggregates = statistics.aggregate_estimates(matrices)

@@ -12,5 +12,7 @@ rm -rf "$PLOT"
 for summary in docs/results/hopper_decisive_30k/summary.md docs/results/mujoco_tasks/{Walker2d-v4,Ant-v4}/summary.md; do
   python docs/results/rebuild_runs.py "$summary" "$PLOT" > /dev/null
 done
-sb3-omnet plot "$PLOT" -o "$OUT" --last-steps 7500 -max 30000 --labels omnet sac20 --no-flops
+# the returns table every 5K (each env's own summary keeps every evaluation)
+sb3-omnet plot "$PLOT" -o "$OUT" --last-steps 7500 -max 30000 --labels omnet sac20 --no-flops \
+  --steps 5000 10000 15000 20000 25000 30000
 rm -f "$OUT"/*.pdf  # the docs keep the PNGs

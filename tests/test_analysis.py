@@ -74,8 +74,13 @@ def test_curve_interval_brackets_the_mean_and_narrows_with_more_seeds():
         low, high = curve_interval(values)
         assert values.min() <= low[0] <= values.mean() <= high[0] <= values.max()
     assert np.ptp(curve_interval(many)) < np.ptp(curve_interval(few))
-    # reproducible: the same seed, the same band
-    np.testing.assert_array_equal(curve_interval(few)[0], curve_interval(few)[0])
+    # reproducible: the same seed, the same band (rliable resamples from numpy's global generator, whatever
+    # random_state it is given; 300 seeds, where two unseeded bootstraps differ), and the caller's generator is left as it was
+    np.random.seed(1)
+    expected_draw = np.random.rand()
+    np.random.seed(1)
+    np.testing.assert_array_equal(curve_interval(many, reps=300)[0], curve_interval(many, reps=300)[0])
+    assert np.random.rand() == expected_draw
 
 
 def test_rliable_statistics_on_runs_whose_answer_is_known(tmp_path):

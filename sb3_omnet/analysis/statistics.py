@@ -10,6 +10,8 @@ either on the paper's scale (divided by the best label's seed-averaged score on 
 """
 
 import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
@@ -28,6 +30,23 @@ def _rliable() -> Any:
     warnings.filterwarnings("ignore", message="random_state is deprecated", category=FutureWarning)
 
     return library, metrics
+
+
+@contextmanager
+def _seeded(seed: int) -> Iterator[np.random.RandomState]:
+    """
+    rliable's stratified bootstrap draws its resamples from numpy's global generator (``np.random.choice``), not from
+    the ``random_state`` it is given: seed the global one for the call and put the caller's state back afterwards.
+
+    :param seed: the bootstrap's seed
+    :return: a RandomState of that seed, for rliable's ``random_state``
+    """
+    state = np.random.get_state()
+    np.random.seed(seed)
+    try:
+        yield np.random.RandomState(seed)
+    finally:
+        np.random.set_state(state)
 
 
 def score_matrices(
@@ -66,9 +85,8 @@ def aggregate_estimates(matrices: dict[str, np.ndarray], reps: int = REPS, seed:
             [metrics.aggregate_iqm(scores), metrics.aggregate_mean(scores), metrics.aggregate_optimality_gap(scores, 1.0)]
         )
 
-    points, intervals = library.get_interval_estimates(
-        matrices, aggregates, reps=reps, random_state=np.random.RandomState(seed)
-    )
+    with _seeded(seed) as random_state:
+        points, intervals = library.get_interval_estimates(matrices, aggregates, reps=reps, random_state=random_state)
     names = ("iqm", "mean", "optimality_gap")
     return {
         label: {name: [float(points[label][i]), float(intervals[label][0, i]), float(intervals[label][1, i])]
@@ -88,9 +106,10 @@ def improvement_probabilities(
     pairs = {other: (matrices[of], matrices[other]) for other in matrices if other != of}
     if not pairs:
         return {}
-    points, intervals = library.get_interval_estimates(
-        pairs, metrics.probability_of_improvement, reps=reps, random_state=np.random.RandomState(seed)
-    )
+    with _seeded(seed) as random_state:  # the pairs' bootstrap (StratifiedIndependentBootstrap) as well
+        points, intervals = library.get_interval_estimates(
+            pairs, metrics.probability_of_improvement, reps=reps, random_state=random_state
+        )
     return {other: [float(np.ravel(points[other])[0]), *map(float, np.ravel(intervals[other]))] for other in pairs}
 
 
@@ -106,8 +125,8 @@ def performance_profiles(
     def profile(scores: np.ndarray) -> np.ndarray:
         return (scores.reshape(-1, 1) > np.asarray(taus).reshape(1, -1)).mean(axis=0)
 
-    rng = np.random.RandomState(seed)
-    points, intervals = library.get_interval_estimates(matrices, profile, reps=reps, random_state=rng)
+    with _seeded(seed) as random_state:
+        points, intervals = library.get_interval_estimates(matrices, profile, reps=reps, random_state=random_state)
     return {label: np.vstack([points[label], intervals[label]]) for label in matrices}
 
 
@@ -119,10 +138,11 @@ def curve_interval(values: np.ndarray, reps: int = REPS, level: float = 0.95, se
     :return: lower and upper bounds, shape ``(points,)``
     """
     library, _ = _rliable()
-    (_, intervals) = library.get_interval_estimates(
-        {"curve": values[:, None, :]}, lambda s: s.mean(axis=(0, 1)), reps=reps, confidence_interval_size=level,
-        random_state=np.random.RandomState(seed),
-    )  # fmt: skip
+    with _seeded(seed) as random_state:
+        (_, intervals) = library.get_interval_estimates(
+            {"curve": values[:, None, :]}, lambda s: s.mean(axis=(0, 1)), reps=reps, confidence_interval_size=level,
+            random_state=random_state,
+        )  # fmt: skip
     return intervals["curve"][0], intervals["curve"][1]
 
 

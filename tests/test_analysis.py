@@ -240,6 +240,7 @@ def test_plot_tabulates_the_value_bias_on_the_steps_every_seed_measured(tmp_path
     assert "| omnet | Pendulum-v1 | 1000 | 0.40 ± 0.10 | 0.50, 0.30 | 75, nan |" in summary
     assert "| omnet | Pendulum-v1 | 2000 | 0.15 ± 0.10 | 0.25, 0.05 | 37.5, nan |" in summary
     assert "| omnet | Pendulum-v1 | 3000 |" not in summary.split("Normalized value bias")[1]  # seed 1 stopped at 2000
+    assert "nan where a run kept only the normalized bias" in summary
     assert (tmp_path / "fig" / "value_bias.png").stat().st_size > 0
 
 

@@ -183,7 +183,8 @@ def value_bias_markdown(curves: BiasCurves, raw: BiasCurves | None = None) -> st
     """
     if not curves:
         return None
-    lines = ["Normalized value bias (Q - G) / max(|mean G|, 10) of the value-bias callback (Q - G itself per seed):", "",
+    lines = ["Normalized value bias (Q - G) / max(|mean G|, 10) of the value-bias callback (Q - G itself per seed; nan "
+             "where a run kept only the normalized bias, such as one rebuilt from an older summary):", "",
              "| label | env | env steps | bias: mean ± std across seeds | per seed | Q - G per seed |",
              "|---|---|---|---|---|---|"]  # fmt: skip
     for key, (steps, values) in curves.items():

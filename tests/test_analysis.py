@@ -402,3 +402,23 @@ def test_position_recorder_saves_reached_positions_and_continues_after_a_resume(
     model.learn(20, callback=PositionRecorder(str(tmp_path)), reset_num_timesteps=False)
     with np.load(tmp_path / "positions.npz") as data:
         assert list(data["timesteps"]) == list(range(1, 81)) and np.allclose(data["positions"][:60], first)
+
+
+@pytest.mark.parametrize("n_labels", [1, 2, 6])
+def test_the_aggregate_figures_title_clears_its_panels_titles(tmp_path, monkeypatch, n_labels):
+    """With few labels the figure is short: its title must still sit above the IQM / mean / optimality gap titles."""
+    from sb3_omnet.analysis import figures
+
+    kept = []
+    monkeypatch.setattr(figures, "save_figure", lambda fig, out, name: kept.append(fig) or [])
+    aggregates = {f"label{i}": {"iqm": [0.5, 0.4, 0.6], "mean": [0.5, 0.4, 0.6], "optimality_gap": [0.5, 0.4, 0.6]}
+                  for i in range(n_labels)}  # fmt: skip
+    profiles = {label: np.ones((3, 5)) for label in aggregates}
+    figures.plot_statistics(aggregates, profiles, np.linspace(0, 1, 5), {}, None, tmp_path,
+                            scale="a fixed scale (G - random) / (REDQ's published final return - random)")  # fmt: skip
+    fig = kept[0]
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    title = fig._suptitle.get_window_extent(renderer)
+    for ax in fig.axes:
+        assert title.y0 >= ax.title.get_window_extent(renderer).y1, ax.get_title()

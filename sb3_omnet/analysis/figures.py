@@ -252,7 +252,8 @@ def plot_statistics(
     :param scale: what the normalized score's 0 and 1 are, in words (the titles say it)
     """
     labels = list(aggregates)
-    fig, axes = plt.subplots(1, 3, figsize=(11, 0.5 + 0.45 * len(labels)), squeeze=False)
+    # constrained layout keeps the title above the panels' titles, however few rows the figure has
+    fig, axes = plt.subplots(1, 3, figsize=(11, 0.9 + 0.45 * len(labels)), squeeze=False, layout="constrained")
     for ax, (name, title) in zip(axes[0], (("iqm", "IQM"), ("mean", "mean"), ("optimality_gap", "optimality gap"))):
         for row, label in enumerate(labels):
             point, low, high = aggregates[label][name]
@@ -261,7 +262,7 @@ def plot_statistics(
         ax.set_yticks(range(len(labels)), labels if ax is axes[0][0] else [""] * len(labels))
         ax.set_title(title, fontsize=9)
         ax.grid(axis="x", alpha=0.3)
-    fig.suptitle(f"Normalized score, {scale}: point estimate and 95% stratified-bootstrap CI (rliable)", fontsize=9, y=1.04)
+    fig.suptitle(f"Normalized score, {scale}: point estimate and 95% stratified-bootstrap CI (rliable)", fontsize=9)
     written = save_figure(fig, out, "aggregate_metrics" + suffix)
 
     fig, ax = plt.subplots(figsize=(5.0, 3.6))

@@ -420,5 +420,7 @@ def test_the_aggregate_figures_title_clears_its_panels_titles(tmp_path, monkeypa
     fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     title = fig._suptitle.get_window_extent(renderer)
-    for ax in fig.axes:
-        assert title.y0 >= ax.title.get_window_extent(renderer).y1, ax.get_title()
+    panel_tops = {ax.get_title(): ax.title.get_window_extent(renderer).y1 for ax in fig.axes}
+    for figure in kept:
+        figures.plt.close(figure)
+    assert all(title.y0 >= top for top in panel_tops.values()), (title.y0, panel_tops)

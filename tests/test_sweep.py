@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 import yaml
 
+from sb3_omnet.common.checkpoints import latest_checkpoint
 from sb3_omnet.sweeps.grid import GRIDS_DIR, GridError, expand, load_grid
 from sb3_omnet.sweeps.runner import grid_copies, save_grid
 from sb3_omnet.sweeps.trials import _alive, write_state
@@ -142,9 +143,11 @@ def test_a_killed_sweep_continues_its_trial_from_the_checkpoint(tmp_path):
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     run = folder / "omnet/omnet/Pendulum-v1_1"
     deadline = time.time() + 300
-    while not list(run.glob("rl_model_replay_buffer_*_steps.pkl")) and time.time() < deadline:
+    # a complete checkpoint, as the resume looks for it: the buffer is written before the model, and on a loaded
+    # machine a kill between the two left attempt 2 nothing to resume from
+    while latest_checkpoint(run) is None and time.time() < deadline:
         time.sleep(0.5)
-    assert list(run.glob("rl_model_replay_buffer_*_steps.pkl")), "no checkpoint within 300 s"
+    assert latest_checkpoint(run) is not None, "no checkpoint within 300 s"
     worker = json.loads((run / "trial.json").read_text())["pid"]
     os.killpg(process.pid, signal.SIGKILL)  # the driver and its local Ray
     with contextlib.suppress(ProcessLookupError):  # Ray's worker may outlive its driver for a while: a crash takes both

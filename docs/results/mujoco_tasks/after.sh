@@ -2,13 +2,14 @@
 # RESULTS section 8 (issue 30), after one env's runs (run.sh): the value bias and the policy diagnostics from the
 # checkpoints, then that env's figures and tables in docs/results/mujoco_tasks/<ENV>.
 #   bash docs/results/mujoco_tasks/after.sh RUNS ENV omnet-s0 omnet-s1 omnet-s2 sac20-s0 sac20-s1 sac20-s2
-# RUNS as given to run.sh; run from the repository. STEPS overrides the checkpoints measured (default 10K to 30K),
-# TABLE_STEPS the env steps of the returns table (default every evaluation: what rebuild_runs.py needs). EARLIER: a committed
-# summary.md whose runs' folders are gone (an earlier session's seeds): they are rebuilt from its per-seed tables
-# (rebuild_runs.py) and plotted beside the runs given; their diagnostics stay in <ENV>/diagnostics.json.
+# RUNS as given to run.sh; run from the repository. OUT overrides the folder written (default docs/results/mujoco_tasks/<ENV>;
+# another for a run extended past 30K), STEPS the checkpoints measured (default 10K to 30K), TABLE_STEPS the env steps of
+# the returns table (default every evaluation: what rebuild_runs.py needs). EARLIER: a committed summary.md whose runs'
+# folders are gone (an earlier session's seeds): they are rebuilt from its per-seed tables (rebuild_runs.py) and plotted
+# beside the runs given; their diagnostics stay in <ENV>/diagnostics.json.
 set -eu
 RUNS=$1; ENV=$2; shift 2
-OUT=docs/results/mujoco_tasks/$ENV
+OUT=${OUT:-docs/results/mujoco_tasks/$ENV}
 STEPS=${STEPS:-10000 15000 20000 25000 30000}
 LAST=${STEPS##* }
 folders=(); algos=()

@@ -424,3 +424,33 @@ def test_the_aggregate_figures_title_clears_its_panels_titles(tmp_path, monkeypa
     for figure in kept:
         figures.plt.close(figure)
     assert all(title.y0 >= top for top in panel_tops.values()), (title.y0, panel_tops)
+
+
+@pytest.mark.parametrize("figure", ["learning_curves", "value_bias"])
+def test_a_panels_axis_label_clears_its_neighbours(tmp_path, monkeypatch, figure):
+    """One panel per env side by side: no panel's y label may run into the panel on its left, nor past the figure."""
+    from sb3_omnet.analysis import figures
+
+    kept = []
+    monkeypatch.setattr(figures, "save_figure", lambda fig, out, name: kept.append(fig) or [])
+    envs = ["Ant-v4", "Hopper-v4", "Walker2d-v4"]
+    steps = np.array([10000.0, 20000.0, 30000.0])
+    if figure == "learning_curves":
+        for env in envs:
+            for seed in (0, 1):
+                _run(tmp_path, "omnet", "omnet", env, seed, [[1500.0, 1500.0], [2500.0, 2500.0], [3500.0, 3500.0]])
+        figures.plot_learning_curves(group_runs(find_runs(tmp_path)), tmp_path)
+    else:
+        figures.plot_value_bias({("omnet", env): (steps, np.array([[0.5, 1.25, 1.5], [0.25, 0.75, 1.0]])) for env in envs},
+                                tmp_path)  # fmt: skip
+    fig = kept[0]
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    axes = sorted(fig.axes, key=lambda ax: ax.get_position().x0)
+    labels = [ax.yaxis.label.get_window_extent(renderer) for ax in axes]
+    spine_right = [ax.get_window_extent(renderer).x1 for ax in axes]
+    height = fig.bbox.height
+    figures.plt.close(fig)
+    for i in range(1, len(axes)):
+        assert labels[i].x0 >= spine_right[i - 1], (figure, i, labels[i].x0, spine_right[i - 1])
+    assert all(label.y0 >= 0 and label.y1 <= height for label in labels), (figure, [(lb.y0, lb.y1) for lb in labels], height)

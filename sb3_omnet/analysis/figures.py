@@ -33,7 +33,8 @@ def save_figure(fig: Figure, out: str | Path, name: str) -> list[Path]:
 def _panels(envs: list[str]) -> tuple[Figure, list[plt.Axes]]:
     columns = min(len(envs), 4)
     rows = -(-len(envs) // columns)
-    fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.3 * rows), squeeze=False)
+    # constrained: each panel's y label gets room beside its left neighbour, and the title above the panels
+    fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.3 * rows), squeeze=False, layout="constrained")
     for ax in axes.flat[len(envs) :]:
         ax.set_visible(False)
     return fig, list(axes.flat)
@@ -59,7 +60,7 @@ def plot_learning_curves(groups: Groups, out: str | Path) -> list[Path]:
         ax.set(title=env, xlabel="env steps", ylabel="evaluation return")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
-    fig.suptitle("Learning curves: mean across seeds, 95% bootstrap CI of the mean (rliable)", fontsize=10, y=1.02)
+    fig.suptitle("Learning curves: mean across seeds, 95% bootstrap CI of the mean (rliable)", fontsize=10)
     return save_figure(fig, out, "learning_curves")
 
 
@@ -168,9 +169,10 @@ def plot_value_bias(curves: BiasCurves, out: str | Path) -> list[Path] | None:
         ax.axhline(0.0, color="black", linewidth=0.8)
         if max(np.abs(values).max() for (_, curve_env), (_, values) in curves.items() if curve_env == env) > SYMLOG_ABOVE:
             ax.set_yscale("symlog", linthresh=1.0)  # overestimates by orders of magnitude beside biases near 0
-        ax.set(title=env, xlabel="env steps", ylabel="normalized value bias (Q - G) / max(|mean G|, 10)")
+        ax.set(title=env, xlabel="env steps", ylabel="(Q - G) / max(|mean G|, 10)")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
+    fig.suptitle("Normalized value bias of the critic: mean across seeds, 95% bootstrap CI of the mean (rliable)", fontsize=10)
     return save_figure(fig, out, "value_bias")
 
 

@@ -404,13 +404,24 @@ def test_position_recorder_saves_reached_positions_and_continues_after_a_resume(
         assert list(data["timesteps"]) == list(range(1, 81)) and np.allclose(data["positions"][:60], first)
 
 
+@pytest.fixture
+def kept_figures(monkeypatch) -> list:
+    """The figures the plotting functions draw, kept open instead of saved (closed afterwards)."""
+    from sb3_omnet.analysis import figures
+
+    kept: list = []
+    monkeypatch.setattr(figures, "save_figure", lambda fig, out, name: kept.append(fig) or [])
+    yield kept
+    for fig in kept:
+        figures.plt.close(fig)
+
+
 @pytest.mark.parametrize("n_labels", [1, 2, 6])
-def test_the_aggregate_figures_title_clears_its_panels_titles(tmp_path, monkeypatch, n_labels):
+def test_the_aggregate_figures_title_clears_its_panels_titles(tmp_path, kept_figures, n_labels):
     """With few labels the figure is short: its title must still sit above the IQM / mean / optimality gap titles."""
     from sb3_omnet.analysis import figures
 
-    kept = []
-    monkeypatch.setattr(figures, "save_figure", lambda fig, out, name: kept.append(fig) or [])
+    kept = kept_figures
     aggregates = {f"label{i}": {"iqm": [0.5, 0.4, 0.6], "mean": [0.5, 0.4, 0.6], "optimality_gap": [0.5, 0.4, 0.6]}
                   for i in range(n_labels)}  # fmt: skip
     profiles = {label: np.ones((3, 5)) for label in aggregates}
@@ -421,18 +432,15 @@ def test_the_aggregate_figures_title_clears_its_panels_titles(tmp_path, monkeypa
     renderer = fig.canvas.get_renderer()
     title = fig._suptitle.get_window_extent(renderer)
     panel_tops = {ax.get_title(): ax.title.get_window_extent(renderer).y1 for ax in fig.axes}
-    for figure in kept:
-        figures.plt.close(figure)
     assert all(title.y0 >= top for top in panel_tops.values()), (title.y0, panel_tops)
 
 
 @pytest.mark.parametrize("figure", ["learning_curves", "value_bias"])
-def test_a_panels_axis_label_clears_its_neighbours(tmp_path, monkeypatch, figure):
+def test_a_panels_axis_label_clears_its_neighbours(tmp_path, kept_figures, figure):
     """One panel per env side by side: no panel's y label may run into the panel on its left, nor past the figure."""
     from sb3_omnet.analysis import figures
 
-    kept = []
-    monkeypatch.setattr(figures, "save_figure", lambda fig, out, name: kept.append(fig) or [])
+    kept = kept_figures
     envs = ["Ant-v4", "Hopper-v4", "Walker2d-v4"]
     steps = np.array([10000.0, 20000.0, 30000.0])
     if figure == "learning_curves":
@@ -450,7 +458,6 @@ def test_a_panels_axis_label_clears_its_neighbours(tmp_path, monkeypatch, figure
     labels = [ax.yaxis.label.get_window_extent(renderer) for ax in axes]
     spine_right = [ax.get_window_extent(renderer).x1 for ax in axes]
     height = fig.bbox.height
-    figures.plt.close(fig)
     for i in range(1, len(axes)):
         assert labels[i].x0 >= spine_right[i - 1], (figure, i, labels[i].x0, spine_right[i - 1])
     assert all(label.y0 >= 0 and label.y1 <= height for label in labels), (figure, [(lb.y0, lb.y1) for lb in labels], height)

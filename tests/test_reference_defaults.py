@@ -11,7 +11,7 @@ from stable_baselines3.common.distributions import SquashedDiagGaussianDistribut
 from stable_baselines3.common.torch_layers import FlattenExtractor
 
 import sb3_omnet.common.ensemble_sac as ensemble_sac
-from sb3_omnet import PAPER_ALGORITHMS, SRSAC, DroQ, OMNetSAC, SinDroQ
+from sb3_omnet import ALGORITHMS, PAPER_ALGORITHMS, SRSAC, DroQ, OMNetSAC, SinDroQ
 from sb3_omnet.common.diagnostics import action_gradient_stats, policy_stats
 from sb3_omnet.common.layers import EnsembleMLP
 from sb3_omnet.common.policies import EnsembleCritic
@@ -271,3 +271,23 @@ def test_dashboard_shows_the_diagnostics():
     keys = ("entropy", "target_entropy", "action_std", "saturated_actions", "q_grad_norm", "q_grad_ratio", "q_grad_cosine")
     for key in keys:
         assert any(re.fullmatch(p, f"train/{key}") for p in patterns), key
+
+
+@pytest.mark.parametrize("algo", sorted(ALGORITHMS))
+def test_gymnasium_v5_envs_get_the_paper_presets_of_v4(algo):
+    for env in PAPER_ENVS:
+        v5 = env.replace("-v4", "-v5")
+        assert paper_hyperparams(algo, v5) == paper_hyperparams(algo, env)
+        assert paper_hyperparams(algo, v5) != paper_hyperparams(algo, "default") or algo in ("crossq", "tqc")
+
+
+def test_the_command_line_trains_a_v5_env_with_the_paper_preset(tmp_path):
+    import yaml
+
+    from tests.test_cli import cli
+
+    cli("train", "--algo", "omnet", "--env", "Hopper-v5", "-n", "10", "--seed", "0", "-f", "logs", "--eval-freq", "-1",
+        cwd=tmp_path)  # fmt: skip
+    (config,) = (tmp_path / "logs" / "omnet").glob("Hopper-v5_*/Hopper-v5/config.yml")
+    hyperparams = dict(yaml.load(config.read_text(), Loader=yaml.UnsafeLoader))
+    assert hyperparams["target_entropy"] == -1.0 and "init='xavier'" in hyperparams["policy_kwargs"]

@@ -10,17 +10,23 @@ Hopper-v4: &mujoco
   learning_starts: 5000
   policy_delay: 3
   policy_kwargs: "dict(net_arch=dict(pi=[256, 256], qf=[2048, 2048]))"
-Walker2d-v4:
+Walker2d-v4: &walker2d_v4
   <<: *mujoco
-Ant-v4:
+Ant-v4: &ant_v4
   <<: *mujoco
-Humanoid-v4:
+Humanoid-v4: &humanoid_v4
   <<: *mujoco
 Pendulum-v1:
   n_timesteps: 20000
   policy: 'MlpPolicy'
   policy_delay: 2
   policy_kwargs: "dict(net_arch=[256, 256])"
+# gymnasium 1.x's v5 MuJoCo envs: the values of their v4 entries (the paper ran v4; docs/presets.md says how
+# the v5 envs differ)
+Hopper-v5: *mujoco
+Walker2d-v5: *walker2d_v4
+Ant-v5: *ant_v4
+Humanoid-v5: *humanoid_v4
 default:
   n_timesteps: 300000
   policy: 'MlpPolicy'

@@ -12,13 +12,13 @@ Hopper-v4: &paper
   gradient_steps: 1
   train_freq: 1
   target_entropy: -1.0
-Walker2d-v4:
+Walker2d-v4: &walker2d_v4
   <<: *paper
   target_entropy: -3.0
-Ant-v4:
+Ant-v4: &ant_v4
   <<: *paper
   target_entropy: -4.0
-Humanoid-v4:
+Humanoid-v4: &humanoid_v4
   <<: *paper
   target_entropy: -2.0
 PointMaze2D-v0:
@@ -33,6 +33,12 @@ Pendulum-v1:
   n_timesteps: 5000
   learning_starts: 1000
   target_entropy: 'auto'
+# gymnasium 1.x's v5 MuJoCo envs: the values of their v4 entries (the paper ran v4; docs/presets.md says how
+# the v5 envs differ)
+Hopper-v5: *paper
+Walker2d-v5: *walker2d_v4
+Ant-v5: *ant_v4
+Humanoid-v5: *humanoid_v4
 default:
   <<: *paper
   target_entropy: 'auto'

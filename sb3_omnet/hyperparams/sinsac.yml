@@ -13,13 +13,13 @@ Hopper-v4: &paper
   policy_delay: 20
   policy_kwargs: "dict(init='xavier', net_arch=[256, 256])"
   target_entropy: -1.0
-Walker2d-v4:
+Walker2d-v4: &walker2d_v4
   <<: *paper
   target_entropy: -3.0
-Ant-v4:
+Ant-v4: &ant_v4
   <<: *paper
   target_entropy: -4.0
-Humanoid-v4:
+Humanoid-v4: &humanoid_v4
   <<: *paper
   target_entropy: -2.0
 PointMaze2D-v0:
@@ -36,6 +36,12 @@ Pendulum-v1:
   learning_starts: 1000
   policy_kwargs: "dict(net_arch=[256, 256])"
   target_entropy: 'auto'
+# gymnasium 1.x's v5 MuJoCo envs: the values of their v4 entries (the paper ran v4; docs/presets.md says how
+# the v5 envs differ)
+Hopper-v5: *paper
+Walker2d-v5: *walker2d_v4
+Ant-v5: *ant_v4
+Humanoid-v5: *humanoid_v4
 default:
   <<: *paper
   policy_kwargs: "dict(net_arch=[256, 256])"

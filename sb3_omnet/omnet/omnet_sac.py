@@ -12,6 +12,9 @@ the ensemble configuration below, with ``N = n_subnets`` members that are masked
   ALL N critic subnets, then the entropy coefficient is updated as in SAC;
 - rollouts: each episode of each env is driven by one actor subnet drawn at its start
   (:class:`sb3_omnet.common.callbacks.SubnetEpisodeCallback`).
+
+To read the whole update in one sitting, plain PyTorch and top to bottom, see ``examples/omnet_single_file.py``: the
+same step, which ``tests/test_single_file.py`` checks against :meth:`OMNetSAC.train` parameter for parameter.
 """
 
 from typing import Any, ClassVar

@@ -9,6 +9,7 @@ import argparse
 from pathlib import Path
 
 import gymnasium as gym
+import torch as th
 from stable_baselines3.common.evaluation import evaluate_policy
 
 from sb3_omnet import OMNetSAC
@@ -21,7 +22,11 @@ def main() -> None:
     parser.add_argument("--learning-starts", type=int, default=1000)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--logdir", default="runs")
+    parser.add_argument("--threads", type=int, default=1, help="torch threads (docs/benchmarks.md: one, unless alone)")
     args = parser.parse_args()
+    if args.threads < 1:
+        parser.error(f"--threads {args.threads}: use an int >= 1")
+    th.set_num_threads(args.threads)
 
     model = OMNetSAC(
         "OMNetSACPolicy",

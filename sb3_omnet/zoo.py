@@ -13,6 +13,7 @@ import numpy as np
 import optuna
 from rl_zoo3 import hyperparams_opt
 from rl_zoo3 import utils as zoo_utils
+from rl_zoo3.callbacks import ParallelTrainCallback as ZooParallelTrainCallback
 from rl_zoo3.exp_manager import ExperimentManager
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import CheckpointCallback, EvalCallback
@@ -21,6 +22,7 @@ from stable_baselines3.common.vec_env import VecEnv
 from sb3_omnet import ALGORITHMS
 from sb3_omnet.common.checkpoints import AtomicCheckpointCallback, replay_buffer_of
 from sb3_omnet.common.ensemble_sac import EnsembleSAC
+from sb3_omnet.common.parallel_train import ParallelTrainCallback
 from sb3_omnet.common.tensorboard import TensorBoardLayoutCallback
 from sb3_omnet.common.value_bias import ValueBiasCallback
 from sb3_omnet.presets import ZOO_KEYS
@@ -144,6 +146,9 @@ class OMNetExperimentManager(ExperimentManager):
     def create_callbacks(self) -> None:
         super().create_callbacks()
         for i, callback in enumerate(self.callbacks):
+            if type(callback) is ZooParallelTrainCallback:  # rl_zoo3's reloads our models as SAC: ours keeps their class
+                ParallelTrainCallback.check_supports(ALGORITHMS[self.algo])
+                self.callbacks[i] = ParallelTrainCallback(callback.gradient_steps, callback.verbose, callback.sleep_time)
             if isinstance(callback, CheckpointCallback) and not isinstance(callback, AtomicCheckpointCallback):
                 self.callbacks[i] = AtomicCheckpointCallback(
                     callback.save_freq, callback.save_path, callback.name_prefix, verbose=callback.verbose

@@ -23,6 +23,10 @@ from sb3_omnet.presets import HYPERPARAMS_DIR
 #: optional modules -> the extra that installs them (``pip install "sb3-omnet[EXTRA]"``)
 EXTRAS = {"moviepy": "video", "pygame": "video", "seaborn": "plots", "scipy": "plots", "pandas": "plots", "rliable": "plots",
           "wandb": "track"}  # fmt: skip
+#: torch threads of ``sb3-omnet train`` unless ``--num-threads`` says otherwise (rl_zoo3: torch's default, one per core).
+#: Measured (docs/benchmarks.md, "Torch threads", 2 cores): a second thread speeds a run that is alone by 1.4-1.9x, but
+#: two runs side by side with two threads each take 1.3-4.5x as long per gradient step as with one thread each
+TRAIN_TORCH_THREADS = 1
 #: the optional modules each command needs before it starts
 NEEDS = {"record-video": ("moviepy",), "plot": ("rliable",)}
 
@@ -141,6 +145,8 @@ def train(argv: list[str]) -> None:
         argv = [*argv, "-conf", str(HYPERPARAMS_DIR / f"{args.algo}.yml")]
     if "--algo" not in argv:
         argv = [*argv, "--algo", args.algo]
+    if "--num-threads" not in argv:
+        argv = [*argv, "--num-threads", str(TRAIN_TORCH_THREADS)]
     if sys.stdout.isatty() and not {"-P", "--progress"} & set(argv):
         argv.append("-P")  # a progress bar with ETA on interactive runs
 

@@ -253,6 +253,8 @@ class EnsembleSAC(SAC):
     }
     #: the number of critic members an algorithm is defined with (1 for the single-critic variants)
     required_n_members: ClassVar[int | None] = None
+    #: True where the collecting model re-initialises its own networks during ``learn`` (SR-SAC's resets)
+    resets_networks: ClassVar[bool] = False
     #: the names under which a subclass's constructor takes the core's arguments (OMNet: ``n_target_subnets``), for errors
     argument_names: ClassVar[dict[str, str]] = {}
     policy: EnsembleSACPolicy

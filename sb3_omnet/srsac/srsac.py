@@ -35,6 +35,7 @@ class SRSAC(SAC20):
         "CnnPolicy": SAC20CnnPolicy,
         "MultiInputPolicy": SAC20MultiInputPolicy,
     }
+    resets_networks = True
 
     def __init__(
         self, policy: str | type[SAC20Policy], env: GymEnv | str, reset_interval: int = 100_000, **kwargs: Any

@@ -10,7 +10,7 @@ import pytest
 
 import sb3_omnet
 from sb3_omnet.analysis.figures import normalized_scores, seed_scores
-from sb3_omnet.analysis.maze_maps import subnet_paths
+from sb3_omnet.analysis.maze_maps import coverage_summary, subnet_paths
 from sb3_omnet.analysis.reference import REFERENCES, fixed_scale, random_return
 from sb3_omnet.analysis.runs import find_runs, group_runs
 from sb3_omnet.analysis.statistics import aggregate_estimates, curve_interval, improvement_probabilities, score_matrices
@@ -108,6 +108,42 @@ def test_rliable_statistics_on_runs_whose_answer_is_known(tmp_path):
     # every run of a beats every run of b: P(a > b) = 1; P(b > a) = 0
     assert improvement_probabilities(matrices, "a", reps=200)["b"] == pytest.approx([1.0, 1.0, 1.0])
     assert improvement_probabilities(matrices, "b", reps=200)["a"] == pytest.approx([0.0, 0.0, 0.0])
+
+
+def test_value_bias_probability_scores_each_run_by_its_mean_absolute_bias(tmp_path):
+    """Label "near" is within 0.1 of the return at every checkpoint; "far" overestimates by 2 early and 0.05 late (a
+    transient overestimate still counts); "under" underestimates by 3 (the sign does not make it smaller)."""
+    biases = {"near": [0.1, -0.1, 0.05], "far": [2.0, 0.5, 0.05], "under": [-3.0, -3.0, -3.0]}
+    for env in ("Hopper-v4", "Walker2d-v4"):
+        for seed in range(3):
+            for label, bias in biases.items():
+                algo = "omnet" if label == "near" else "sac20"
+                folder = _run(tmp_path / "runs", label, algo, env, seed, [[0, 0], [10, 10], [20, 20]])
+                np.savez(folder / "value_bias.npz", timesteps=np.array([1000.0, 2000.0, 3000.0]),
+                         normalized_mean=np.array(bias) * (1 + 0.01 * seed))  # fmt: skip
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), "--last-steps", "1000", "--no-flops"])
+    found = json.loads((tmp_path / "fig" / "summary.json").read_text())["value_bias_improvements"]
+    assert found["of"] == "near"
+    assert found["improvements"] == {"far": pytest.approx([1.0, 1.0, 1.0]), "under": pytest.approx([1.0, 1.0, 1.0])}
+    assert "| P(\\|bias near\\| < \\|bias far\\|) | 1.000 [1.000, 1.000] |" in (tmp_path / "fig" / "summary.md").read_text()
+    # --of: the other way round, far against the others (and the returns' probabilities follow it)
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "fig2"), "--last-steps", "1000", "--no-flops", "--of", "far"])
+    data = json.loads((tmp_path / "fig2" / "summary.json").read_text())
+    assert data["value_bias_improvements"]["improvements"] == {"near": pytest.approx([0.0, 0.0, 0.0]),
+                                                              "under": pytest.approx([1.0, 1.0, 1.0])}  # fmt: skip
+    assert data["rliable"]["of"] == "far" and set(data["rliable"]["improvements"]) == {"near", "under"}
+    with pytest.raises(SystemExit):
+        main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "fig3"), "--no-flops", "--of", "nobody"])
+
+
+def test_probabilities_of_improvement_come_from_raw_returns_where_no_scale_is_defined(tmp_path):
+    for seed in range(3):  # negative returns: the paper's scale is undefined, Pendulum has no fixed one
+        _run(tmp_path / "runs", "omnet", "omnet", "Pendulum-v1", seed, [[-900, -900], [-150 - seed, -150 - seed]])
+        _run(tmp_path / "runs", "sac", "sac", "Pendulum-v1", seed, [[-900, -900], [-1300 + seed, -1300 + seed]])
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), "--last-steps", "1000", "--no-flops", "--of", "sac"])
+    text = (tmp_path / "fig" / "summary.md").read_text()
+    assert "from the raw returns" in text and "| P(sac > omnet) | 0.000 [0.000, 0.000] |" in text
+    assert "| label | IQM |" not in text  # no aggregates of raw returns across envs
 
 
 def test_plot_writes_the_rliable_statistics(tmp_path):
@@ -345,6 +381,14 @@ def test_maze_visitation_command(tmp_path):
     assert fractions["wide"]["30"]["fractions"] == [pytest.approx(23 / 900)] * 2  # walk steps 11..40: x cells 7..29
     assert fractions["narrow"]["30"]["mean"] == pytest.approx(1 / 900)
     assert data["success_rate"]["wide"]["per_seed"] == [[0.0, 1.0], [0.0, 1.0]]
+    # every run of "wide" visits more cells than every run of "narrow"
+    assert data["visited_fraction_improvements"]["of"] == "wide"
+    assert data["visited_fraction_improvements"]["improvements"]["30"]["narrow"] == pytest.approx([1.0, 1.0, 1.0])
+    assert (
+        "| P(wide visits more than narrow) | 1.000 [1.000, 1.000] | 1.000 [1.000, 1.000] |"
+        in (tmp_path / "fig" / "visitation.md").read_text()
+    )
+    assert coverage_summary(tmp_path / "fig" / "visitation.json", "narrow").endswith("| 0.000 [0.000, 0.000] |")
     # a run with too few steps is named relative to the output folder, not by its absolute path
     _maze_run(tmp_path / "runs", "short", 0, walk[:15], learning_starts=10)
     main(["maze-visitation", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), "--steps", "10", "30"])

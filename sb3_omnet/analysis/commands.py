@@ -6,6 +6,7 @@ numbers behind them from run folders. Each writes PNG and PDF figures, a markdow
 import argparse
 import json
 import os
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -67,12 +68,17 @@ def plot(argv: list[str]) -> None:
     parser.add_argument("--no-flops", action="store_true", help="skip the FLOPs count and scatter")
     parser.add_argument("-max", "--max-timesteps", type=int, default=None,
                         help="drop the evaluations after this env step (runs of different budgets; default: all)")  # fmt: skip
+    parser.add_argument("--of", metavar="LABEL",
+                        help="the label whose probability of improvement over each other label is estimated, returns and "
+                             "value bias (default: the first label whose algorithm is omnet)")  # fmt: skip
     args = parser.parse_args(argv)
     if args.last_steps < 1:
         raise CommandError(f"--last-steps {args.last_steps}: must be >= 1")
     if args.max_timesteps is not None and args.max_timesteps < 1:
         raise CommandError(f"--max-timesteps {args.max_timesteps}: must be >= 1")
     found = runs = _runs(args.folder, args.labels)
+    if args.of is not None and args.of not in {run.label for run in runs}:
+        raise CommandError(f"--of {args.of}: no such label; the labels are {', '.join(sorted({r.label for r in runs}))}")
     if args.max_timesteps is not None:
         runs = until(found, args.max_timesteps)
         if not runs:
@@ -115,10 +121,10 @@ def plot(argv: list[str]) -> None:
     best = {env: max(entry["raw"][env] for entry in table.values() if env in entry["raw"]) for env in envs}
     paper_scale = None if any(b <= 0 for b in best.values()) else {env: (0.0, b) for env, b in best.items()}
     paper_name = "the paper's scale (1: the best label's average)"
-    stats = _rliable_statistics(groups, runs, args.last_steps, paper_scale, paper_name, "a best average return <= 0")
+    stats = _rliable_statistics(groups, runs, args.last_steps, paper_scale, paper_name, "a best average return <= 0", args.of)
     fixed_name = f"a fixed scale {reference.FIXED_SCALE}"
     fixed = _rliable_statistics(groups, runs, args.last_steps, reference.fixed_scale(envs), fixed_name,
-                                "an env without a reference", improvements=False)  # fmt: skip
+                                "an env without a reference", args.of, improvements=False)  # fmt: skip
     position = 2  # the rliable tables (or why there are none) come before the returns
     for entry, suffix in ((stats, ""), (fixed, "_fixed")):
         sections.insert(position, entry if isinstance(entry, str) else entry.pop("markdown"))
@@ -128,11 +134,13 @@ def plot(argv: list[str]) -> None:
                                                np.array(entry["taus"]), entry["improvements"], entry["of"], out,
                                                suffix=suffix, scale=entry["scale"])  # fmt: skip
     bias = figures.value_bias_markdown(bias_curves, figures.value_bias_curves(runs, args.max_timesteps, key="mean"))
-    markdown = "\n\n".join(sections + ([bias] if bias else []))
+    bias_improvements = _value_bias_statistics(bias_curves, runs, args.of)
+    markdown = "\n\n".join(sections + [part for part in (bias, bias_improvements.pop("markdown", "")) if part])
     if curves is None:
         markdown += "\n\nThe normalized score is not defined here (a best average return <= 0): no normalized-score curves."
     data = {"normalized_scores": table, "flops_vs_redq": flops, "rliable": None if isinstance(stats, str) else stats,
             "rliable_fixed_scale": None if isinstance(fixed, str) else fixed,
+            "value_bias_improvements": bias_improvements or None,
             "runs": [shown(r.path, out) for r in runs]}  # fmt: skip
     _write(out, "summary", markdown, data)
     print(markdown)
@@ -148,6 +156,33 @@ def _budget_line(runs: list[Run], max_timesteps: int | None) -> str:
     return f", evaluations up to env step {max_timesteps}" + (f"; ending before it: {', '.join(short)}" if short else "")
 
 
+def _compared_label(of: str | None, runs: list[Run], labels: Iterable[str]) -> str | None:
+    """:return: ``of`` (``plot --of``) if it is among ``labels``, without it the first OMNet label among them"""
+    labels = set(labels)
+    if of is not None:
+        return of if of in labels else None
+    return next((run.label for run in runs if run.algo == "omnet" and run.label in labels), None)
+
+
+def _value_bias_statistics(curves: dict, runs: list[Run], of: str | None) -> dict[str, Any]:
+    """
+    The probability that one label's value bias is smaller than each other label's (the rule of RESULTS.md's "How
+    verdicts are decided"), over the labels that measured it on every env with two runs or more each.
+
+    :param of: the label compared with the others (:func:`_compared_label`)
+    :return: ``{"of", "improvements", "markdown"}``, or ``{}`` where there is nothing to compare
+    """
+    from sb3_omnet.analysis import statistics
+
+    matrices = {label: m for label, m in statistics.value_bias_matrices(curves).items() if len(m) >= 2}
+    of = _compared_label(of, runs, matrices)
+    if of is None or len(matrices) < 2:
+        return {}
+    found = statistics.improvement_probabilities(matrices, of)
+    markdown = statistics.value_bias_markdown(found, of, {label: len(m) for label, m in matrices.items()})
+    return {"of": of, "improvements": found, "markdown": markdown}
+
+
 def _rliable_statistics(
     groups: dict,
     runs: list[Run],
@@ -155,15 +190,17 @@ def _rliable_statistics(
     scale: dict[str, tuple[float, float]] | None,
     name: str,
     undefined: str,
+    of: str | None,
     improvements: bool = True,
 ) -> dict[str, Any] | str:
     """
     rliable's statistics of the normalized scores (:mod:`sb3_omnet.analysis.statistics`), with the probability of
-    improvement of the OMNet label (the first whose algorithm is ``omnet``) over each other.
+    improvement of ``of`` over each other label.
 
     :param scale: per env, the returns that score 0 and 1; ``None`` where the scale is not defined
     :param name: the scale, in words
     :param undefined: why ``scale`` can be ``None``, in words
+    :param of: the label whose improvements are estimated (:func:`_compared_label`)
     :param improvements: whether to estimate the probabilities of improvement (a per-env increasing change of scale
         leaves them as they are, so one scale is enough)
     :return: the statistics, or the sentence saying why there are none: the scale is not defined, fewer than two
@@ -173,14 +210,23 @@ def _rliable_statistics(
 
     missing = f"No rliable statistics on {name}:"
     if scale is None:
-        return f"{missing} it is not defined here ({undefined})."
+        why = f"{missing} it is not defined here ({undefined})."
+        if not improvements:
+            return why
+        # the probability of improvement needs only the order of the scores within an env: the raw returns give it
+        raw = {env: (0.0, 1.0) for _, env in groups}
+        found = _rliable_statistics(groups, runs, last_steps, raw, "the raw returns", undefined, of)
+        if isinstance(found, str) or not found["improvements"]:
+            return why
+        table = found["markdown"].rsplit("\n\n", 1)[1]  # the probabilities, not the aggregates of raw returns
+        return f"{why} The probabilities of improvement, from the raw returns (they depend only on their order):\n\n{table}"
     matrices, envs = statistics.score_matrices(groups, last_steps, scale)
     if len(matrices) < 2:
         return f"{missing} fewer than two labels ran on every env ({', '.join(envs)})."
     single = sorted(f"{label} on {env}" for (label, env), group in groups.items() if label in matrices and len(group) < 2)
     if single:  # rliable takes as many runs of a label on each env as the env where it has the fewest
         return f"{missing} one run only of {', '.join(single)}, and a bootstrap over one run has nothing to say."
-    of = next((r.label for r in runs if r.algo == "omnet" and r.label in matrices), None)
+    of = _compared_label(of, runs, matrices)
     taus = np.linspace(0.0, 1.25, 51)
     aggregates = statistics.aggregate_estimates(matrices)
     found = statistics.improvement_probabilities(matrices, of) if of is not None and improvements else {}
@@ -256,6 +302,12 @@ def maze_visitation(argv: list[str]) -> None:
         lines.append(
             f"| {label} | {len(values)} | " + " | ".join(f"{at[s]:.2f}" if s in at else "-" for s in every_step) + " |"
         )
+    fractions = {label: {str(k): e["fractions"] for k, e in per_k.items()} for label, per_k in maps.items()}
+    of = next(iter(maps))
+    improvements = maze_maps.coverage_improvements(fractions, of) if len(maps) > 1 else {}
+    if improvements and all(len(f) > 1 for per_k in fractions.values() for f in per_k.values()):
+        lines += ["", f"Probability that a run of {of} visits more cells than a run of each other label "
+                  "(95% stratified-bootstrap CI):", "", maze_maps.coverage_markdown(improvements, of)]  # fmt: skip
     if skipped:
         lines += [
             "",
@@ -266,7 +318,8 @@ def maze_visitation(argv: list[str]) -> None:
     data = {label: {str(k): {key: e[key] for key in ("fractions", "mean", "std", "seeds")} for k, e in per_k.items()}
             for label, per_k in maps.items()}  # fmt: skip
     data_all = {"visited_fraction": data, "success_rate": {label: {"steps": s.tolist(), "per_seed": v.tolist()}
-                                                           for label, (s, v) in rates.items()}}  # fmt: skip
+                                                           for label, (s, v) in rates.items()},
+                "visited_fraction_improvements": {"of": of, "improvements": improvements}}  # fmt: skip
     _write(out, "visitation", markdown, data_all)
     print(markdown)
     print(f"wrote {', '.join(str(p) for p in written)} and {out / 'visitation.md'}, {out / 'visitation.json'}")

@@ -4,6 +4,7 @@ warm-up, averaged over seeds, with the fraction of cells visited; success rates 
 trajectory maps of saved checkpoints.
 """
 
+import json
 import re
 from pathlib import Path
 from typing import Any
@@ -148,3 +149,42 @@ def plot_trajectories(panels: list[tuple[str, np.ndarray]], out: str | Path) -> 
         ax.set_title(title, fontsize=8)
     axes[0][0].legend(fontsize=6, loc="lower left")
     return save_figure(fig, out, "trajectories")
+
+
+def coverage_improvements(fractions: dict[str, dict[str, list[float]]], of: str) -> dict[str, dict[str, list[float]]]:
+    """
+    The probability that a run of ``of`` visits more of the maze than a run of each other label (rliable's
+    probability of improvement over seeds, one task), per K.
+
+    :param fractions: per label, per K (as a string), the visited fraction of each seed
+    :return: per K, per other label, ``[P(of > other), low, high]`` with the 95% stratified-bootstrap interval
+    """
+    from sb3_omnet.analysis.statistics import improvement_probabilities
+
+    found = {}
+    for k in fractions[of]:
+        matrices = {label: np.array(per_k[k], dtype=float)[:, None] for label, per_k in fractions.items()}  # (seeds, 1 task)
+        found[k] = improvement_probabilities(matrices, of)
+    return found
+
+
+def coverage_markdown(found: dict[str, dict[str, list[float]]], of: str) -> str:
+    """:return: :func:`coverage_improvements` as a markdown table"""
+    others = sorted({other for per_k in found.values() for other in per_k})
+    lines = ["| probability of improvement | " + " | ".join(f"K = {k}" for k in found) + " |", "|---|" + "---|" * len(found)]
+    for other in others:
+        cells = [f"{p:.3f} [{lo:.3f}, {hi:.3f}]" for p, lo, hi in (per_k[other] for per_k in found.values())]
+        lines.append(f"| P({of} visits more than {other}) | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def coverage_summary(visitation_json: str | Path, of: str) -> str:
+    """
+    :func:`coverage_markdown` of a ``visitation.json`` that ``sb3-omnet maze-visitation`` wrote, for runs whose
+    position files are gone.
+    """
+    data = json.loads(Path(visitation_json).read_text())["visited_fraction"]
+    fractions = {label: {k: entry["fractions"] for k, entry in per_k.items()} for label, per_k in data.items()}
+    if of not in fractions:
+        raise ValueError(f"{visitation_json}: no label {of!r}; its labels are {', '.join(fractions)}")
+    return coverage_markdown(coverage_improvements(fractions, of), of)

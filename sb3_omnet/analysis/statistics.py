@@ -163,3 +163,36 @@ def statistics_markdown(aggregates: dict[str, dict[str, list]], improvements: di
         lines += ["", "| probability of improvement | estimate [95% CI] |", "|---|---|"]
         lines += [f"| P({of} > {other}) | {p:.3f} [{lo:.3f}, {hi:.3f}] |" for other, (p, lo, hi) in improvements.items()]
     return "\n".join(lines)
+
+
+def value_bias_matrices(curves: dict[tuple[str, str], tuple[np.ndarray, np.ndarray]]) -> dict[str, np.ndarray]:
+    """
+    The value-bias score of each run, in rliable's layout, for :func:`improvement_probabilities`: minus the mean
+    absolute normalized bias over the run's value-bias checkpoints (higher is a smaller bias, so ``P(A > B)`` is the
+    probability that A's critic is nearer the return than B's).
+
+    :param curves: per (label, env), the checkpoints' env steps and the normalized bias at them, (seeds, steps)
+        (:func:`sb3_omnet.analysis.figures.value_bias_curves`)
+    :return: per label, shape ``(runs, envs)`` over the envs every label measured (seeds beyond the fewest any env
+        has are left out, as in :func:`score_matrices`); labels missing one of those envs are left out
+    """
+    envs = sorted({env for _, env in curves})
+    matrices = {}
+    for label in sorted({label for label, _ in curves}):
+        if not all((label, env) in curves for env in envs):
+            continue
+        columns = [-np.nanmean(np.abs(curves[(label, env)][1]), axis=1) for env in envs]
+        runs = min(len(column) for column in columns)
+        matrices[label] = np.stack([column[:runs] for column in columns], axis=1)
+    return matrices
+
+
+def value_bias_markdown(improvements: dict[str, list[float]], of: str, runs: dict[str, int]) -> str:
+    """:return: the probabilities that ``of``'s value bias is smaller than each other label's, as markdown"""
+    counts = ", ".join(f"{label} {n}" for label, n in runs.items())
+    lines = [f"Probability that {of}'s critic is nearer the return: P(|bias {of}| < |bias X|), each run scored by its mean "
+             f"|normalized bias| over its value-bias checkpoints (runs per env: {counts}; 95% stratified-bootstrap CI, "
+             f"{REPS} resamples).", "", "| probability | estimate [95% CI] |", "|---|---|"]  # fmt: skip
+    lines += [f"| P(\\|bias {of}\\| < \\|bias {other}\\|) | {p:.3f} [{lo:.3f}, {hi:.3f}] |"
+              for other, (p, lo, hi) in improvements.items()]  # fmt: skip
+    return "\n".join(lines)

@@ -6,7 +6,8 @@
 # another for a run extended past 30K), STEPS the checkpoints measured (default 10K to 30K), TABLE_STEPS the env steps of
 # the returns table (default every evaluation: what rebuild_runs.py needs). EARLIER: a committed summary.md whose runs'
 # folders are gone (an earlier session's seeds): they are rebuilt from its per-seed tables (rebuild_runs.py) and plotted
-# beside the runs given; their diagnostics stay in <ENV>/diagnostics.json.
+# beside the runs given; their diagnostics stay in <ENV>/diagnostics.json. ALGO: the algorithm of every run given, where
+# the run's name is a label of its own (omnet-subnets2-s0 of issue 40), not <algo>-s<seed>.
 set -eu
 RUNS=$1; ENV=$2; shift 2
 OUT=${OUT:-docs/results/mujoco_tasks/$ENV}
@@ -15,8 +16,9 @@ LAST=${STEPS##* }
 folders=(); algos=()
 for run in "$@"; do
   folder="$RUNS/$ENV/$run"
-  [ -f "$folder/value_bias.npz" ] || sb3-omnet value-bias "$folder" --algo "${run%-s*}" --steps $STEPS -o "$RUNS/$ENV/vb_$run"
-  folders+=("$folder"); algos+=("${run%-s*}")
+  algo=${ALGO:-${run%-s*}}
+  [ -f "$folder/value_bias.npz" ] || sb3-omnet value-bias "$folder" --algo "$algo" --steps $STEPS -o "$RUNS/$ENV/vb_$run"
+  folders+=("$folder"); algos+=("$algo")
 done
 sb3-omnet diagnose "${folders[@]}" --algo "${algos[@]}" --labels "$@" --steps $STEPS -o "$OUT" --append
 PLOT="$RUNS/plot_$ENV"

@@ -25,6 +25,10 @@ numbers behind them in markdown and JSON)::
     sb3-omnet maze-visitation sweeps/maze -o figures/maze --steps 100 500 1000
     sb3-omnet trajectories sweeps/maze/omnet/omnet/PointMaze2D-v0_1 -o figures/maze
 
+``run-cost`` reads what a run cost, in minutes per 1000 env steps after its warm-up, from its ``monitor.csv``::
+
+    sb3-omnet run-cost runs/omnet-seed0 runs/sac20-seed0
+
 Errors in what is asked (unknown algorithm or env, malformed hyperparameter file, a hyperparameter the
 algorithm does not accept, a bad value) print one line and exit with code 2.
 """
@@ -41,7 +45,7 @@ from sb3_omnet.zoo_commands import EXTRAS, NEEDS, enjoy, fail, load_from_hub, mi
 
 COMMANDS = (
     "train", "enjoy", "record-video", "push-to-hub", "load-from-hub", "sweep", "sweep-status", "plot", "maze-visitation",
-    "trajectories", "diagnose", "value-bias",
+    "trajectories", "diagnose", "value-bias", "run-cost",
 )  # fmt: skip
 
 
@@ -194,7 +198,7 @@ def main(argv: Sequence[str] | None = None) -> None:
                 "load-from-hub": load_from_hub, "sweep": sweep, "sweep-status": sweep_status,
                 "plot": commands.plot, "maze-visitation": commands.maze_visitation,
                 "trajectories": commands.trajectories, "diagnose": commands.diagnose,
-                "value-bias": commands.value_bias}  # fmt: skip
+                "value-bias": commands.value_bias, "run-cost": commands.run_cost}  # fmt: skip
     if command not in handlers:
         fail(command, f"unknown command (allowed: {', '.join(COMMANDS)})")
     for module in NEEDS.get(command, ()):

@@ -164,24 +164,3 @@ def test_before_after_compares_a_commit_with_the_working_tree_in_one_process():
     (row,) = [line for line in result.stdout.splitlines() if line.startswith("| omnet |")]
     before, after, ratio = (float(cell) for cell in row.split("|")[3:6])
     assert before > 0 and after > 0 and ratio == pytest.approx(after / before, abs=0.01)
-
-
-def test_run_cost_reads_minutes_per_1000_steps_after_the_warm_up(tmp_path):
-    from benchmarks.run_cost import minutes_per_1000_steps
-
-    monitor = tmp_path / "0.monitor.csv"
-    # episodes of 1000 steps; the warm-up's two end at 10 s and 12 s, then 60 s per episode
-    rows = [(1000, 10.0), (1000, 12.0), (1000, 72.0), (1000, 132.0), (1000, 192.0)]
-    monitor.write_text('#{"t_start": 0, "env_id": "Hopper-v4"}\nr,l,t\n' + "".join(f"1.0,{n},{t}\n" for n, t in rows))
-    # from the episode ending at 2000 steps (12 s) to the last (5000 steps, 192 s): 180 s over 3000 steps
-    assert minutes_per_1000_steps(monitor, after=2000) == (pytest.approx(1.0), 3000)
-    with pytest.raises(ValueError, match="fewer than two episodes end after env step 5000"):
-        minutes_per_1000_steps(monitor, after=5000)
-    out = subprocess.run([sys.executable, "-m", "benchmarks.run_cost", str(tmp_path), "--after", "2000"],
-                         cwd=ROOT, check=True, capture_output=True, text=True)  # fmt: skip
-    assert f"| {tmp_path} | 1.00 | 3000 |" in out.stdout
-    monitor.write_text(monitor.read_text() + "1.0,1000,5.0\n")  # a second attempt's clock in the same file
-    failed = subprocess.run(
-        [sys.executable, "-m", "benchmarks.run_cost", str(monitor)], cwd=ROOT, capture_output=True, text=True
-    )
-    assert failed.returncode == 2 and "its clock goes back" in failed.stderr

@@ -66,19 +66,3 @@ def test_every_link_to_a_heading_finds_it(path):
         if linked.suffix == ".md" and anchor not in _anchors(linked.read_text()):
             broken.append(f"{target}#{anchor}")
     assert broken == []
-
-
-def test_runs_rebuilt_from_a_committed_summary_keep_their_value_bias(tmp_path):
-    """docs/results/rebuild_runs.py reads both value-bias columns of a summary (normalized and Q - G) back, per seed."""
-    import runpy
-
-    import numpy as np
-
-    rebuild = runpy.run_path(str(ROOT / "docs" / "results" / "rebuild_runs.py"))["main"]
-    rebuild(str(ROOT / "docs" / "results" / "mujoco_tasks" / "Walker2d-v4" / "earlier_runs.md"), str(tmp_path))
-    omnet = tmp_path / "omnet" / "omnet" / "Walker2d-v4_1"
-    np.testing.assert_allclose(np.load(omnet / "evaluations.npz")["results"][-1], [503.4] * 10)
-    bias = np.load(omnet / "value_bias.npz")  # the table's rows at 10K ... 30K (RESULTS section 8)
-    np.testing.assert_array_equal(bias["timesteps"], [10000, 15000, 20000, 25000, 30000])
-    np.testing.assert_allclose(bias["normalized_mean"], [0.14, 0.07, 0.05, -0.07, -0.21])
-    np.testing.assert_allclose(bias["mean"], [19.72, 8.273, 6.07, -8.002, -29.41])

@@ -1,7 +1,7 @@
 #!/bin/bash
 # RESULTS section 9 (issue 40), after a batch of run.sh: each run's value bias and policy diagnostics from its
 # checkpoints, then the figures and tables of the runs given beside section 8's Ant-v4 runs of OMNet (5 subnets,
-# sparsity 0.5) and SAC-20, which are rebuilt from their committed table (their folders are gone).
+# sparsity 0.5) and SAC-20, which sb3-omnet plot rebuilds from their committed table (their folders are gone).
 #   bash experiments/omnet_hyperparams/after.sh RUNS omnet-subnets2-s0 omnet-subnets8-s0 ...   (OUT: where to write)
 set -eu
 RUNS=$1; shift
@@ -9,4 +9,4 @@ RUNS=$1; shift
 rm -f "${OUT:-docs/results/omnet_hyperparams}"/{aggregate_metrics,performance_profiles}{,_fixed}.png \
   "${OUT:-docs/results/omnet_hyperparams}"/probability_of_improvement.png
 OUT=${OUT:-docs/results/omnet_hyperparams} ALGO=omnet EARLIER=docs/results/mujoco_tasks/Ant-v4/summary.md \
-  exec bash "$(dirname "$0")/../../docs/results/mujoco_tasks/after.sh" "$RUNS" Ant-v4 "$@"
+  exec bash "$(dirname "$0")/../mujoco_tasks/after.sh" "$RUNS" Ant-v4 "$@"

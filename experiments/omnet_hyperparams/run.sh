@@ -1,6 +1,6 @@
 #!/bin/bash
 # RESULTS section 9 (issue 40): OMNet on Ant-v4 with one of its two hyperparameters changed, 30K env steps, the flags
-# and presets of section 8's runs (docs/results/mujoco_tasks/run.sh); only policy_kwargs differs from the Ant-v4 preset.
+# and presets of section 8's runs (experiments/mujoco_tasks/run.sh); only policy_kwargs differs from the Ant-v4 preset.
 #   bash experiments/omnet_hyperparams/run.sh RUNS VARIANT SEED   (VARIANT: subnets2 subnets8 subnetsinf sparsity0.3
 #   sparsity0.7; writes RUNS/Ant-v4/omnet-VARIANT-s<SEED>)
 set -eu
@@ -14,5 +14,5 @@ case "$VARIANT" in
   *) echo "unknown VARIANT $VARIANT: use subnets2, subnets8, subnetsinf, sparsity0.3 or sparsity0.7" >&2; exit 2 ;;
 esac
 here=$(dirname "$0")
-LABEL="omnet-$VARIANT" exec bash "$here/../../docs/results/mujoco_tasks/run.sh" "$RUNS" omnet Ant-v4 "$SEED" \
+LABEL="omnet-$VARIANT" exec bash "$here/../mujoco_tasks/run.sh" "$RUNS" omnet Ant-v4 "$SEED" \
   -params "policy_kwargs:dict(init='xavier', n_subnets=$subnets, sparsity=$sparsity, layer_norm=True, net_arch=[256, 256])"

@@ -14,7 +14,8 @@ more than 5000), every hyperparameter at the reference's default (MBPO's target 
 is only the loop around it: gymnasium's ``reset(seed=...)`` and 5-tuple ``step``, and our evaluation: every
 ``--eval-freq`` env steps, ``--eval-episodes`` deterministic episodes (``get_test_action``) on a separate env,
 written as SB3's ``evaluations.npz``; training episodes go through SB3's ``Monitor`` (``0.monitor.csv``), so
-``python -m benchmarks.run_cost`` and ``sb3-omnet plot`` read the folder as one of ours; ``timing.csv`` holds the
+``sb3-omnet run-cost`` and ``sb3-omnet plot`` read the folder as one of ours (with rl_zoo3's ``<env>/args.yml``:
+algorithm ``sac20`` or ``redq``, env and seed); ``timing.csv`` holds the
 wall clock of training (evaluations excluded) every 500 env steps. The REDQ code is imported
 from ``--redq``, not installed, and none of it is in this repository.
 """
@@ -22,11 +23,13 @@ from ``--redq``, not installed, and none of it is in this repository.
 import argparse
 import sys
 import time
+from collections import OrderedDict
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 import torch
+import yaml
 from stable_baselines3.common.monitor import Monitor
 
 
@@ -70,7 +73,11 @@ def main(argv: list[str] | None = None) -> None:
 
     torch.set_num_threads(args.threads)
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    (out / args.env).mkdir(parents=True, exist_ok=True)
+    # rl_zoo3's record of a run, written as rl_zoo3 writes it, so that sb3-omnet plot reads the folder as one run
+    algo = "sac20" if args.num_q == 2 else "redq"
+    with open(out / args.env / "args.yml", "w") as file:
+        yaml.dump(OrderedDict([("algo", algo), ("env", args.env), ("seed", args.seed)]), file)
     torch.manual_seed(args.seed)
     np.random.seed(args.seed)
     env = Monitor(gym.make(args.env), filename=str(out / "0"))

@@ -16,6 +16,6 @@ case "$ALGO" in
 esac
 python "$here/driver.py" --redq "$REDQ" --env Ant-v4 --num-q $q --seed "$SEED" --steps $n --eval-freq $eval_freq \
   --eval-episodes 10 --out "$RUNS/Ant-v4/${prefix}ref-$ALGO-s$SEED" > "$RUNS/${prefix}ref-$ALGO-s$SEED.log" 2>&1 &
-LABEL="$prefix$ALGO" N=$n EVAL_FREQ=$eval_freq bash "$here/../../docs/results/mujoco_tasks/run.sh" "$RUNS" "$ALGO" Ant-v4 \
+LABEL="$prefix$ALGO" N=$n EVAL_FREQ=$eval_freq bash "$here/../mujoco_tasks/run.sh" "$RUNS" "$ALGO" Ant-v4 \
   "$SEED" > "$RUNS/$prefix$ALGO-s$SEED.log" 2>&1 &
 wait

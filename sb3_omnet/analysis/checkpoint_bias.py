@@ -16,9 +16,8 @@ from stable_baselines3.common.logger import Logger
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from sb3_omnet.analysis.diagnose import find_checkpoints
-from sb3_omnet.common.value_bias import ValueBiasCallback
+from sb3_omnet.common.value_bias import VALUE_BIAS_FILE, ValueBiasCallback
 
-BIAS_FILE = "value_bias.npz"
 _UNSUPPORTED = ("normalize", "env_wrapper", "frame_stack")  # rl_zoo3 settings that change the env the agent sees
 
 
@@ -87,7 +86,7 @@ def output_path(run: Path, overwrite: bool = False) -> Path:
     :return: the run's ``value_bias.npz``, where the measurement is written (``np.savez(path, **arrays)``)
     :raises ValueError: if the run already has one and ``overwrite`` is not set (it may be the training's own)
     """
-    path = run / BIAS_FILE
+    path = run / VALUE_BIAS_FILE
     if path.exists() and not overwrite:
         raise ValueError(f"{path} exists (perhaps measured in training): pass --overwrite to replace it")
     return path

@@ -12,28 +12,36 @@ from typing import Any
 
 import numpy as np
 
-from sb3_omnet.analysis.runs import Run, find_runs, group_runs, until
+from sb3_omnet.analysis.runs import Run, find_runs, group_runs, is_run_folder, read_run_folder, until
+from sb3_omnet.analysis.summaries import RETURNS_TITLE, rebuild_runs
 
 
 class CommandError(ValueError):
     """A bad argument or input folder of an analysis command: reported in one line, exit code 2."""
 
 
-def _runs(folder: str, labels: list[str] | None, env: str | None = None) -> list[Run]:
-    try:
-        runs = find_runs(folder)
-    except ValueError as error:
-        raise CommandError(str(error)) from None
+def _runs(folders: str | list[str], labels: list[str] | None, env: str | None = None) -> list[Run]:
+    """The runs of each input: a folder of runs, one ``train --run-folder`` run, or a ``summary.md`` to rebuild."""
+    runs: list[Run] = []
+    for folder in [folders] if isinstance(folders, str) else folders:
+        try:
+            if Path(folder).is_file():
+                runs += rebuild_runs(folder)
+            else:
+                runs += [read_run_folder(folder)] if is_run_folder(folder) else find_runs(folder)
+        except ValueError as error:
+            raise CommandError(str(error)) from None
+    named = ", ".join(folders) if isinstance(folders, list) else folders
     if labels:
         unknown = sorted(set(labels) - {r.label for r in runs})
         if unknown:
-            raise CommandError(f"no runs labelled {unknown} in {folder} (found: {sorted({r.label for r in runs})})")
+            raise CommandError(f"no runs labelled {unknown} in {named} (found: {sorted({r.label for r in runs})})")
         runs = [r for r in runs if r.label in labels]
     if env is not None:
         runs = [r for r in runs if r.env == env]
         if not runs:
-            raise CommandError(f"{folder}: no {env} runs")
-    return runs
+            raise CommandError(f"{named}: no {env} runs")
+    return sorted(runs, key=lambda r: (r.label, r.env, r.seed, str(r.path)))
 
 
 def shown(path: str | Path, out: Path) -> str:
@@ -60,8 +68,11 @@ def plot(argv: list[str]) -> None:
     from sb3_omnet.analysis.flops import flops_of_preset, flops_of_saved_model
 
     parser = argparse.ArgumentParser(prog="sb3-omnet plot", description="The paper's result figures from run folders.")
-    parser.add_argument("folder", help="a folder of runs (sb3-omnet train -f, or a sweep folder)")
-    parser.add_argument("-o", "--out", default=None, help="output folder (default: <folder>/figures)")
+    parser.add_argument("folders", nargs="+", metavar="RUNS",
+                        help="folders of runs (sb3-omnet train -f, a sweep folder), single runs (sb3-omnet train "
+                             "--run-folder: labelled by their folder's name without -s<seed>), or summary.md files of an "
+                             "earlier sb3-omnet plot whose runs are gone (rebuilt from its per-seed tables)")  # fmt: skip
+    parser.add_argument("-o", "--out", default=None, help="output folder (default: <first folder>/figures)")
     parser.add_argument("--labels", nargs="+", help="only these labels (default: all)")
     parser.add_argument("--last-steps", type=int, default=50_000, help="window of the normalized score (paper: 50K)")
     parser.add_argument("--steps", nargs="+", type=int, help="env steps of the returns table (default: all)")
@@ -76,14 +87,18 @@ def plot(argv: list[str]) -> None:
         raise CommandError(f"--last-steps {args.last_steps}: must be >= 1")
     if args.max_timesteps is not None and args.max_timesteps < 1:
         raise CommandError(f"--max-timesteps {args.max_timesteps}: must be >= 1")
-    found = runs = _runs(args.folder, args.labels)
+    if args.out is None and Path(args.folders[0]).is_file():
+        raise CommandError(f"{args.folders[0]} is a file: give the output folder with -o")
+    found = runs = _runs(args.folders, args.labels)
     if args.of is not None and args.of not in {run.label for run in runs}:
         raise CommandError(f"--of {args.of}: no such label; the labels are {', '.join(sorted({r.label for r in runs}))}")
     if args.max_timesteps is not None:
         runs = until(found, args.max_timesteps)
         if not runs:
-            raise CommandError(f"{args.folder}: no run has an evaluation at or before env step {args.max_timesteps}")
-    out = Path(args.out or Path(args.folder) / "figures")
+            raise CommandError(
+                f"{', '.join(args.folders)}: no run has an evaluation at or before env step {args.max_timesteps}"
+            )
+    out = Path(args.out or Path(args.folders[0]) / "figures")
     groups = group_runs(runs)
     written = figures.plot_learning_curves(groups, out)
     table = figures.normalized_scores(groups, args.last_steps)
@@ -112,9 +127,10 @@ def plot(argv: list[str]) -> None:
     bias_curves = figures.value_bias_curves(runs, args.max_timesteps)
     written += figures.plot_value_bias(bias_curves, out) or []
     sections = [
-        f"Runs: {shown(args.folder, out)} ({len(runs)} runs)" + _budget_line(found, args.max_timesteps),
+        f"Runs: {', '.join(shown(folder, out) for folder in args.folders)} ({len(runs)} runs)"
+        + _budget_line(found, args.max_timesteps),
         figures.scores_markdown(table, args.last_steps, flops or None),
-        "Evaluation returns:",
+        f"{RETURNS_TITLE}:",
         figures.returns_markdown(groups, args.steps),
     ]
     envs = sorted({env for _, env in groups})
@@ -473,3 +489,24 @@ def value_bias(argv: list[str]) -> None:
     data = {label: {key: values.tolist() for key, values in arrays.items()} for label, arrays in results.items()}
     _write(out, "value_bias", table, data)
     print(table)
+
+
+def run_cost(argv: list[str]) -> None:
+    """``sb3-omnet run-cost RUN [RUN ...]``: each run's minutes per 1000 env steps after the warm-up, as markdown."""
+    from sb3_omnet.analysis import run_cost as reader
+
+    parser = argparse.ArgumentParser(prog="sb3-omnet run-cost", description=(reader.__doc__ or "").split("\n\n")[0].strip())
+    parser.add_argument("runs", nargs="+", help="run folders (their *monitor.csv) or monitor.csv files")
+    parser.add_argument("--after", type=int, default=5000, help="env steps left out at the start (default: 5000)")
+    args = parser.parse_args(argv)
+    rows = ["| run | minutes per 1000 env steps | env steps measured |", "|---|---|---|"]
+    for run in map(Path, args.runs):
+        monitors = sorted(run.glob("*monitor.csv")) if run.is_dir() else [run]
+        if len(monitors) != 1:
+            raise CommandError(f"{run}: expected one monitor.csv, found {len(monitors)}")
+        try:
+            cost, measured = reader.minutes_per_1000_steps(monitors[0], args.after)
+        except ValueError as error:
+            raise CommandError(str(error)) from None
+        rows.append(f"| {run} | {cost:.2f} | {measured} |")
+    print("\n".join(rows))

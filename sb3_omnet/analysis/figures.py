@@ -13,8 +13,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 
-from sb3_omnet.analysis.runs import Run, common_curve, group_runs, seed_scores
+from sb3_omnet.analysis.runs import Run, common_curve, group_runs, load_value_bias, seed_scores
 from sb3_omnet.analysis.statistics import curve_interval
+from sb3_omnet.analysis.summaries import BIAS_TITLE
 
 Groups = dict[tuple[str, str], list[Run]]
 
@@ -139,8 +140,9 @@ def value_bias_curves(runs: list[Run], max_timesteps: int | None = None, key: st
     :return: per (label, env), the env steps every seed measured and the bias at them, (seeds, steps)
     """
     curves: BiasCurves = {}
-    for group_key, group in group_runs([run for run in runs if (run.path / "value_bias.npz").is_file()]).items():
-        loaded = [np.load(run.path / "value_bias.npz") for run in group]
+    measured = {id(run): bias for run in runs if (bias := load_value_bias(run)) is not None}
+    for group_key, group in group_runs([run for run in runs if id(run) in measured]).items():
+        loaded = [measured[id(run)] for run in group]
         steps = loaded[0]["timesteps"]
         for data in loaded[1:]:
             steps = np.intersect1d(steps, data["timesteps"])
@@ -150,7 +152,7 @@ def value_bias_curves(runs: list[Run], max_timesteps: int | None = None, key: st
             continue
         # files without the key (folders rebuilt from tables that kept only the normalized bias) give NaN
         unknown = np.full(len(steps), np.nan)
-        picked = [d[key][np.searchsorted(d["timesteps"], steps)] if key in d.files else unknown for d in loaded]
+        picked = [d[key][np.searchsorted(d["timesteps"], steps)] if key in d else unknown for d in loaded]
         curves[group_key] = steps, np.array(picked)
     return curves
 
@@ -185,7 +187,7 @@ def value_bias_markdown(curves: BiasCurves, raw: BiasCurves | None = None) -> st
     """
     if not curves:
         return None
-    lines = ["Normalized value bias (Q - G) / max(|mean G|, 10) of the value-bias callback (Q - G itself per seed; nan "
+    lines = [f"{BIAS_TITLE} (Q - G) / max(|mean G|, 10) of the value-bias callback (Q - G itself per seed; nan "
              "where a run kept only the normalized bias, such as one rebuilt from an older summary):", "",
              "| label | env | env steps | bias: mean ± std across seeds | per seed | Q - G per seed |",
              "|---|---|---|---|---|---|"]  # fmt: skip

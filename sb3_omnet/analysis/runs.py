@@ -1,8 +1,11 @@
 """
-Run folders in rl_zoo3's log layout (``<root>/[<label>/]<algo>/<env>_<id>/evaluations.npz``), as ``sb3-omnet
-train`` and ``sb3-omnet sweep`` write them, read into :class:`Run` s grouped by label and env.
+Runs read into :class:`Run` s grouped by label and env: folders in rl_zoo3's log layout
+(``<root>/[<label>/]<algo>/<env>_<id>/evaluations.npz``), as ``sb3-omnet train -f`` and ``sb3-omnet sweep`` write
+them, and single run folders as ``sb3-omnet train --run-folder`` writes them (``evaluations.npz`` beside
+``<env>/args.yml``). This module is the one reader of both layouts.
 """
 
+import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -10,6 +13,7 @@ import numpy as np
 import yaml
 
 import sb3_omnet
+from sb3_omnet.common.value_bias import VALUE_BIAS_FILE
 
 
 class _ArgsLoader(yaml.SafeLoader):
@@ -35,6 +39,8 @@ class Run:
     :param seed: the run's seed (from rl_zoo3's ``args.yml``), ``-1`` when unknown
     :param timesteps: env steps of its evaluations, shape (n_evals,)
     :param returns: each evaluation's episode returns, shape (n_evals, n_episodes)
+    :param value_bias: the arrays of its value-bias measurements, for a run that holds them in memory (one rebuilt
+        from a summary); ``None``: its folder's ``value_bias.npz``, if any (:func:`load_value_bias`)
     """
 
     path: Path
@@ -44,6 +50,7 @@ class Run:
     seed: int
     timesteps: np.ndarray = field(repr=False)
     returns: np.ndarray = field(repr=False)
+    value_bias: dict[str, np.ndarray] | None = field(default=None, repr=False)
 
     @property
     def mean_returns(self) -> np.ndarray:
@@ -51,13 +58,67 @@ class Run:
         return self.returns.mean(axis=1)
 
 
-def _seed(run: Path, env: str) -> int:
+def load_value_bias(run: Run) -> dict[str, np.ndarray] | None:
+    """:return: the run's value-bias arrays (``timesteps``, ``normalized_mean``, ...), or ``None`` when it measured none"""
+    if run.value_bias is not None:
+        return run.value_bias
+    path = run.path / VALUE_BIAS_FILE
+    if not path.is_file():
+        return None
+    with np.load(path) as data:
+        return {key: np.asarray(data[key]) for key in data.files}
+
+
+def _args(run: Path, env: str) -> dict:
     args = run / env / "args.yml"
     if not args.is_file():
-        return -1
+        return {}
     with open(args) as file:
         data = yaml.load(file, Loader=_ArgsLoader)
-    return int(data.get("seed", -1)) if isinstance(data, dict) and data.get("seed") is not None else -1
+    return data if isinstance(data, dict) else {}
+
+
+def _seed(run: Path, env: str) -> int:
+    seed = _args(run, env).get("seed")
+    return -1 if seed is None else int(seed)
+
+
+def _evaluations(path: Path) -> tuple[np.ndarray, np.ndarray] | None:
+    with np.load(path) as data:
+        timesteps, returns = np.asarray(data["timesteps"]), np.asarray(data["results"], dtype=np.float64)
+    if len(timesteps) == 0:
+        return None
+    final = final_attempt(timesteps)
+    return timesteps[final], returns[final].reshape(len(final), -1)
+
+
+def is_run_folder(folder: str | Path) -> bool:
+    """:return: whether ``folder`` is one run as ``sb3-omnet train --run-folder`` writes it"""
+    folder = Path(folder)
+    return (folder / "evaluations.npz").is_file() and any(folder.glob("*/args.yml"))
+
+
+def read_run_folder(folder: str | Path) -> Run:
+    """
+    :param folder: one run as ``sb3-omnet train --run-folder`` writes it: ``evaluations.npz``, ``<env>/args.yml``
+    :return: the run; its label is the folder's name without a final ``-s<seed>`` (``omnet-subnets2-s1``:
+        ``omnet-subnets2``), its algorithm, env and seed those of its ``args.yml``
+    :raises ValueError: when the folder is not such a run, or holds no evaluation
+    """
+    folder = Path(folder)
+    if not is_run_folder(folder):
+        raise ValueError(f"{folder}: not a run folder (no evaluations.npz beside <env>/args.yml)")
+    env = sorted(folder.glob("*/args.yml"))[0].parent.name
+    args = _args(folder, env)
+    algo = str(args.get("algo", ""))
+    if algo not in sb3_omnet.ALGORITHMS:
+        raise ValueError(f"{folder}: its args.yml names algorithm {algo!r}, not one of {', '.join(sb3_omnet.ALGORITHMS)}")
+    evaluations = _evaluations(folder / "evaluations.npz")
+    if evaluations is None:
+        raise ValueError(f"{folder}: no evaluation yet")
+    seed = _seed(folder, env)
+    label = re.sub(r"-s\d+$", "", folder.name)
+    return Run(folder, label, algo, str(args.get("env", env)), seed, *evaluations)
 
 
 def final_attempt(timesteps: np.ndarray) -> np.ndarray:
@@ -93,14 +154,11 @@ def find_runs(root: str | Path) -> list[Run]:
         if algo not in sb3_omnet.ALGORITHMS or "_" not in folder.name:
             continue  # not rl_zoo3's <algo>/<env>_<id> layout
         parts = folder.parent.parent.relative_to(root).parts if folder.parent.parent != root else ()
-        with np.load(evaluations) as data:
-            timesteps, returns = np.asarray(data["timesteps"]), np.asarray(data["results"], dtype=np.float64)
-        if len(timesteps) == 0:
+        read = _evaluations(evaluations)
+        if read is None:
             continue
-        final = final_attempt(timesteps)
-        timesteps, returns = timesteps[final], returns[final]
         label = "/".join(parts) if parts and parts != (".",) else algo
-        runs.append(Run(folder, label, algo, env, _seed(folder, env), timesteps, returns.reshape(len(timesteps), -1)))
+        runs.append(Run(folder, label, algo, env, _seed(folder, env), *read))
     if not runs:
         raise ValueError(f"{root}: no runs (no <algo>/<env>_<id>/evaluations.npz below it)")
     return sorted(runs, key=lambda r: (r.label, r.env, r.seed, str(r.path)))

@@ -22,6 +22,7 @@ from stable_baselines3.common.vec_env import (
 from sb3_omnet.common.policies import EnsembleActor
 from sb3_omnet.common.validation import check_int
 
+VALUE_BIAS_FILE = "value_bias.npz"  # what the callback writes in the run folder
 _MONITOR = "stable_baselines3.common.monitor:Monitor"  # records episodes only: not needed to rebuild the env
 
 
@@ -147,7 +148,7 @@ class ValueBiasCallback(BaseCallback):
             self.eval_env = env_like(self.training_env)
         self._measured_up_to = self.model.num_timesteps // self.eval_freq
         folder = self.log_path or self.logger.get_dir()
-        path = Path(folder) / "value_bias.npz" if folder is not None else None
+        path = Path(folder) / VALUE_BIAS_FILE if folder is not None else None
         if self.model.num_timesteps > 0 and path is not None and path.is_file():  # a resumed run continues its file
             with np.load(path) as data:
                 keep = data["timesteps"] <= self.model.num_timesteps

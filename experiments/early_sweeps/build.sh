@@ -1,6 +1,8 @@
 #!/bin/bash
-# Regenerates the figures and tables of docs/RESULTS.md from the sweep folders, with the package's own commands.
-#   bash docs/results/build.sh [SWEEPS_FOLDER]      (default: sweeps, as `sb3-omnet sweep <grid>` writes them)
+# RESULTS sections 1 to 3c: regenerates their figures and tables (docs/results/<grid>) from the sweep folders, with the
+# package's own commands.
+#   bash experiments/early_sweeps/build.sh [SWEEPS_FOLDER]   (run from the repository; default: sweeps, as
+#                                                            `sb3-omnet sweep <grid>` writes them)
 # The sweeps themselves:
 #   sb3-omnet sweep pendulum_sanity -f SWEEPS/pendulum_sanity
 #   sb3-omnet sweep maze -f SWEEPS/maze
@@ -11,7 +13,7 @@
 # (the grid hopper_plateau runs the same experiments as a sweep).
 set -euo pipefail
 SWEEPS=${1:-sweeps}
-OUT=$(dirname "$0")
+OUT=docs/results
 for sweep in pendulum_sanity maze hopper_small hopper_omnet_ablations hopper_ensembles; do
   mkdir -p "$OUT/$sweep"
   # sweep-status names the folder as given: from the sweeps' parent, so that no machine's absolute path is committed

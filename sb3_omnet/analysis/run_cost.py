@@ -2,14 +2,13 @@
 A training run's cost: wall-clock minutes per 1000 env steps after the warm-up, read from its ``monitor.csv`` (SB3's
 Monitor: each episode's length and its end time since the run started; evaluations and callbacks included).
 
-    python -m benchmarks.run_cost runs/p30/cost_omnet_Walker2d-v4 --after 5000
+    sb3-omnet run-cost runs/p30/cost_omnet_Walker2d-v4 --after 5000
 
 The cost is measured between the first episode that ends at or after ``--after`` env steps and the last episode, so a
 run's random warm-up (5000 steps in the paper presets) is left out. A resumed run's monitor starts its clock again: one
 attempt per file is read, and a file whose clock goes back is refused.
 """
 
-import argparse
 import csv
 from pathlib import Path
 
@@ -41,25 +40,3 @@ def minutes_per_1000_steps(monitor: Path, after: int) -> tuple[float, int]:
         raise ValueError(f"{monitor}: fewer than two episodes end after env step {after} (ran to {steps[-1]})")
     measured = int(steps[-1] - steps[first])
     return float((seconds[-1] - seconds[first]) / measured * 1000 / 60), measured
-
-
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("runs", nargs="+", help="run folders (their *monitor.csv) or monitor.csv files")
-    parser.add_argument("--after", type=int, default=5000, help="env steps left out at the start (default: 5000)")
-    args = parser.parse_args()
-    print("| run | minutes per 1000 env steps | env steps measured |")
-    print("|---|---|---|")
-    for run in map(Path, args.runs):
-        monitors = sorted(run.glob("*monitor.csv")) if run.is_dir() else [run]
-        if len(monitors) != 1:
-            parser.error(f"{run}: expected one monitor.csv, found {len(monitors)}")
-        try:
-            cost, measured = minutes_per_1000_steps(monitors[0], args.after)
-        except ValueError as error:
-            parser.error(str(error))
-        print(f"| {run} | {cost:.2f} | {measured} |")
-
-
-if __name__ == "__main__":
-    main()

@@ -3,7 +3,7 @@
 # (evaluations of 10 deterministic episodes every 2.5K, checkpoints every 5K, one torch thread); a folder that holds a
 # checkpoint is resumed from its newest one. N, EVAL_FREQ and SAVE_FREQ override the budget and the frequencies;
 # LABEL names the folder instead of ALGO, and any further arguments go to `sb3-omnet train` (e.g. -params ...).
-#   bash docs/results/mujoco_tasks/run.sh RUNS ALGO ENV SEED [TRAIN_ARGS...]   (writes RUNS/<ENV>/<LABEL or ALGO>-s<SEED>)
+#   bash experiments/mujoco_tasks/run.sh RUNS ALGO ENV SEED [TRAIN_ARGS...]   (writes RUNS/<ENV>/<LABEL or ALGO>-s<SEED>)
 set -eu
 RUNS=$1; ALGO=$2; ENV=$3; SEED=$4; shift 4
 folder="$RUNS/$ENV/${LABEL:-$ALGO}-s$SEED"

@@ -1,8 +1,9 @@
 #!/bin/bash
 # RESULTS section 6 (issue 27 part 1), after the runs: the value bias and the policy diagnostics from the checkpoints,
 # then the figures and tables beside the earlier runs, whose folders are gone: OMNet, SAC-20 and REDQ (section 5f),
-# Sin-SAC seeds 0-2 and Sin-DroQ seed 0, rebuilt from earlier_runs.md (their diagnostics stay in diagnostics.json).
-#   bash docs/results/hopper_single_critic/after.sh RUNS sindroq-s1 sindroq-s2
+# Sin-SAC seeds 0-2 and Sin-DroQ seed 0, rebuilt by sb3-omnet plot from earlier_runs.md (their diagnostics stay in
+# diagnostics.json).
+#   bash experiments/hopper_single_critic/after.sh RUNS sindroq-s1 sindroq-s2
 # RUNS: the folder holding the new run folders (sb3-omnet train --run-folder RUNS/<algo>-s<seed>); run from the repository
 set -eu
 RUNS=$1; shift
@@ -14,9 +15,5 @@ done
 folders=(); algos=()
 for run in "$@"; do folders+=("$RUNS/$run"); algos+=("${run%-s*}"); done
 sb3-omnet diagnose "${folders[@]}" --algo "${algos[@]}" --labels "$@" --steps 10000 20000 30000 -o $OUT --append
-PLOT="$(dirname "$RUNS")/p27_plot"
-rm -rf "$PLOT"
-python docs/results/rebuild_runs.py $OUT/earlier_runs.md "$PLOT" > /dev/null
-bash docs/results/zoo_layout.sh "$PLOT" Hopper-v4 "$RUNS" "$@"
-sb3-omnet plot "$PLOT" -o $OUT --last-steps 10000 -max 30000
+sb3-omnet plot $OUT/earlier_runs.md "${folders[@]}" -o $OUT --last-steps 10000 -max 30000
 rm -f $OUT/*.pdf  # the docs keep the PNGs

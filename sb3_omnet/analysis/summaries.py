@@ -1,0 +1,82 @@
+"""
+Runs rebuilt from the ``summary.md`` that ``sb3-omnet plot`` writes, for runs whose folders are gone: a results
+folder committed with its tables can be plotted again beside new runs, at equal env steps. The per-seed tables give
+each evaluation's mean return (to 0.1; every episode of a rebuilt evaluation holds that mean, so per-episode spread
+is lost) and, where the runs measured it, the normalized value bias (to 0.01) and Q - G itself (4 significant digits).
+This module is the one reader of that format; :mod:`sb3_omnet.analysis.figures` writes it.
+"""
+
+import re
+from pathlib import Path
+
+import numpy as np
+
+import sb3_omnet
+from sb3_omnet.analysis.runs import Run
+
+RETURNS_TITLE = "Evaluation returns"
+BIAS_TITLE = "Normalized value bias"
+# label | env | env steps | mean ± std | per seed [| Q - G per seed: the value-bias table since it has the column]
+_ROW = re.compile(r"^\| (\S+) \| (\S+) \| (\d+) \| [^|]+ \| ([^|]+) \|(?: ([^|]+) \|)?$")
+
+Table = dict[tuple[str, str], dict[int, list[float]]]  # (label, env) -> env step -> the value of each seed
+
+
+def summary_tables(markdown: str) -> dict[str, Table]:
+    """
+    :param markdown: a ``summary.md`` of ``sb3-omnet plot``
+    :return: ``"returns"``, ``"bias"`` (normalized) and ``"raw bias"`` (Q - G): its per-seed tables
+    """
+    found: dict[str, Table] = {"returns": {}, "bias": {}, "raw bias": {}}
+    section = None
+    for line in markdown.splitlines():
+        if line.startswith(RETURNS_TITLE):
+            section = "returns"
+        elif line.startswith(BIAS_TITLE):
+            section = "bias"
+        match = _ROW.match(line)
+        if section is None or match is None:
+            continue
+        label, env, step, per_seed, raw = match.groups()
+        found[section].setdefault((label, env), {})[int(step)] = [float(v) for v in per_seed.split(",")]
+        if section == "bias" and raw is not None:
+            found["raw bias"].setdefault((label, env), {})[int(step)] = [float(v) for v in raw.split(",")]
+    return found
+
+
+def _algo(label: str) -> str:
+    """The algorithm a label names: itself, or the algorithm its name starts with (``omnet-subnets2``: ``omnet``)."""
+    if label in sb3_omnet.ALGORITHMS:
+        return label
+    prefixes = [algo for algo in sb3_omnet.ALGORITHMS if label.startswith(f"{algo}-")]
+    return max(prefixes, key=len) if prefixes else label
+
+
+def rebuild_runs(summary: str | Path) -> list[Run]:
+    """
+    :param summary: a ``summary.md`` written by ``sb3-omnet plot``, whose returns table lists every evaluation
+    :return: its runs, one per label, env and seed column, in memory: ``path`` is the summary, ``seed`` the column's
+        index (the table orders each label's seeds), ``value_bias`` the bias table's rows where it has them; the
+        algorithm is the label's (:func:`_algo`)
+    :raises ValueError: when the file holds no returns table
+    """
+    summary = Path(summary)
+    tables = summary_tables(summary.read_text())
+    if not tables["returns"]:
+        raise ValueError(f"{summary}: no per-seed returns table ('{RETURNS_TITLE}') to rebuild runs from")
+    runs = []
+    for (label, env), by_step in tables["returns"].items():
+        steps = np.array(sorted(by_step))
+        per_seed = np.array([by_step[int(step)] for step in steps])  # (steps, seeds)
+        bias, raw = tables["bias"].get((label, env), {}), tables["raw bias"].get((label, env), {})
+        for seed in range(per_seed.shape[1]):
+            value_bias = None
+            if bias:
+                bias_steps = sorted(bias)
+                value_bias = {"timesteps": np.array(bias_steps, dtype=float),
+                              "normalized_mean": np.array([bias[step][seed] for step in bias_steps])}  # fmt: skip
+                if raw:
+                    value_bias["mean"] = np.array([raw[step][seed] for step in bias_steps])
+            returns = per_seed[:, seed : seed + 1]
+            runs.append(Run(summary, label, _algo(label), env, seed, steps, returns, value_bias=value_bias))
+    return runs

@@ -1,0 +1,89 @@
+"""Runs rebuilt from what ``sb3-omnet plot`` writes, and single ``train --run-folder`` runs given to ``plot``."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sb3_omnet.analysis.runs import find_runs, read_run_folder
+from sb3_omnet.analysis.summaries import rebuild_runs
+from sb3_omnet.cli import main
+from tests.test_analysis import _run
+
+ROOT = Path(__file__).resolve().parents[1]
+PLOT = ["--last-steps", "1000", "--no-flops"]
+
+
+def _runs_with_bias(root: Path) -> None:
+    rng = np.random.default_rng(0)
+    for label, algo in (("omnet", "omnet"), ("omnet-subnets2", "omnet"), ("sac20", "sac20")):
+        for seed in (0, 1, 2):
+            # values as precise as the tables (returns to 0.1, biases to 0.01, Q - G to 4 digits): a plot of the
+            # rebuilt runs then writes the same tables
+            returns = np.repeat(rng.uniform(-50, 900, size=(4, 1)).round(1), 3, axis=1).tolist()
+            folder = _run(root, label, algo, "Hopper-v4", seed, returns)
+            bias = rng.normal(size=2).round(2)
+            np.savez(folder / "value_bias.npz", timesteps=np.array([2000.0, 4000.0]), normalized_mean=bias, mean=bias * 100)
+
+
+def test_runs_rebuilt_from_a_plot_summary_give_back_its_tables(tmp_path):
+    _runs_with_bias(tmp_path / "runs")
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), *PLOT])
+    original, rebuilt = find_runs(tmp_path / "runs"), rebuild_runs(tmp_path / "fig" / "summary.md")
+    assert [(r.label, r.algo, r.env, r.seed) for r in rebuilt] == [(r.label, r.algo, r.env, r.seed) for r in original]
+    for before, after in zip(original, rebuilt):
+        np.testing.assert_array_equal(after.timesteps, before.timesteps)
+        np.testing.assert_allclose(after.mean_returns, before.mean_returns, atol=1e-9)
+        with np.load(before.path / "value_bias.npz") as bias:
+            assert after.value_bias is not None
+            np.testing.assert_array_equal(after.value_bias["timesteps"], bias["timesteps"])
+            np.testing.assert_allclose(after.value_bias["normalized_mean"], bias["normalized_mean"], atol=1e-9)
+            np.testing.assert_allclose(after.value_bias["mean"], bias["mean"], rtol=1e-9)
+    # plotted again, the rebuilt runs give the same tables
+    main(["plot", str(tmp_path / "fig" / "summary.md"), "-o", str(tmp_path / "again"), *PLOT])
+    first, second = ((tmp_path / name / "summary.md").read_text().split("\n", 1)[1] for name in ("fig", "again"))
+    assert second == first
+
+
+def test_plot_reads_run_folders_and_summaries_together(tmp_path):
+    _runs_with_bias(tmp_path / "runs")
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "all"), *PLOT])
+    # the same runs: omnet and sac20 from a committed summary, omnet-subnets2 as sb3-omnet train --run-folder writes them
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "earlier"), "--labels", "omnet", "sac20", *PLOT])
+    (tmp_path / "train").mkdir()
+    singles = []
+    for folder in sorted((tmp_path / "runs" / "omnet-subnets2" / "omnet").iterdir()):
+        seed = int(folder.name.rsplit("_", 1)[1]) - 1  # rl_zoo3's <env>_<seed + 1>
+        singles.append(str(folder.rename(tmp_path / "train" / f"omnet-subnets2-s{seed}")))
+    main(["plot", str(tmp_path / "earlier" / "summary.md"), *singles, "-o", str(tmp_path / "mixed"), *PLOT])
+    expected, mixed = ((tmp_path / name / "summary.md").read_text().split("\n", 1)[1] for name in ("all", "mixed"))
+    assert mixed == expected
+
+
+def test_a_run_folder_is_labelled_by_its_name_without_the_seed(tmp_path):
+    folder = _run(tmp_path, "x", "redq", "Ant-v4", 3, [[1.0], [2.0]])
+    run = read_run_folder(folder.rename(tmp_path / "redq-utd5-s3"))
+    assert (run.label, run.algo, run.env, run.seed) == ("redq-utd5", "redq", "Ant-v4", 3)
+    with pytest.raises(ValueError, match="not a run folder"):
+        read_run_folder(tmp_path)
+
+
+def test_plot_says_what_is_wrong_with_an_input(tmp_path, capsys):
+    (tmp_path / "notes.md").write_text("# no tables here\n")
+    with pytest.raises(SystemExit) as exit_info:
+        main(["plot", str(tmp_path / "notes.md"), "-o", str(tmp_path / "fig")])
+    assert exit_info.value.code == 2 and "no per-seed returns table" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["plot", str(tmp_path / "notes.md")])
+    assert "give the output folder with -o" in capsys.readouterr().err
+
+
+def test_a_committed_summary_keeps_both_value_bias_columns():
+    """RESULTS section 8's Walker2d-v4 seed 0, as later sections rebuild it from its committed table."""
+    runs = rebuild_runs(ROOT / "docs" / "results" / "mujoco_tasks" / "Walker2d-v4" / "earlier_runs.md")
+    omnet = next(r for r in runs if r.label == "omnet" and r.seed == 0)
+    assert omnet.mean_returns[-1] == pytest.approx(503.4)
+    assert omnet.value_bias is not None
+    np.testing.assert_array_equal(omnet.value_bias["timesteps"], [10000, 15000, 20000, 25000, 30000])
+    np.testing.assert_allclose(omnet.value_bias["normalized_mean"], [0.14, 0.07, 0.05, -0.07, -0.21])
+    np.testing.assert_allclose(omnet.value_bias["mean"], [19.72, 8.273, 6.07, -8.002, -29.41])

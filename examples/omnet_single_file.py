@@ -32,7 +32,7 @@ class Args:
     env_id: str = "Pendulum-v1"
     total_timesteps: int = 5000
     seed: int = 0
-    n_subnets: int = 5  # N
+    subnets: int = 5  # N
     sparsity: float = 0.5  # probability that a weight is outside a subnet
     hidden: tuple[int, ...] = (256, 256)
     layer_norm: bool = True  # in the hidden layers of actor and critic (the paper's networks)
@@ -58,7 +58,7 @@ class MaskedMLP(nn.Module):
     the last one linear. Weights are stored ``(in, out)``: a layer is ``x @ W + b``.
     """
 
-    def __init__(self, sizes: list[int], n_subnets: int, sparsity: float, layer_norm: bool) -> None:
+    def __init__(self, sizes: list[int], subnets: int, sparsity: float, layer_norm: bool) -> None:
         super().__init__()
         self.weights = nn.ParameterList()
         self.biases = nn.ParameterList()
@@ -67,7 +67,7 @@ class MaskedMLP(nn.Module):
             self.weights.append(nn.Parameter(torch.empty(n_in, n_out).uniform_(-bound, bound)))
             self.biases.append(nn.Parameter(torch.empty(n_out).uniform_(-bound, bound)))
             # the masks are drawn once and never change: buffers, not parameters (no optimizer, no Polyak average)
-            self.register_buffer(f"masks_{layer}", (torch.rand(n_subnets, n_in, n_out) >= sparsity).float())
+            self.register_buffer(f"masks_{layer}", (torch.rand(subnets, n_in, n_out) >= sparsity).float())
         self.norms = nn.ModuleList([nn.LayerNorm(h) for h in sizes[1:-1]]) if layer_norm else None
 
     def masks(self, layer: int) -> torch.Tensor:
@@ -92,7 +92,7 @@ class Critic(nn.Module):
 
     def __init__(self, obs_dim: int, action_dim: int, args: Args) -> None:
         super().__init__()
-        self.net = MaskedMLP([obs_dim + action_dim, *args.hidden, 1], args.n_subnets, args.sparsity, args.layer_norm)
+        self.net = MaskedMLP([obs_dim + action_dim, *args.hidden, 1], args.subnets, args.sparsity, args.layer_norm)
 
     def forward(self, obs: torch.Tensor, action: torch.Tensor, subnet: int | list[int]) -> torch.Tensor:
         return self.net(torch.cat([obs, action], dim=-1), subnet)
@@ -103,7 +103,7 @@ class Actor(nn.Module):
 
     def __init__(self, obs_dim: int, action_dim: int, args: Args) -> None:
         super().__init__()
-        self.net = MaskedMLP([obs_dim, *args.hidden, 2 * action_dim], args.n_subnets, args.sparsity, args.layer_norm)
+        self.net = MaskedMLP([obs_dim, *args.hidden, 2 * action_dim], args.subnets, args.sparsity, args.layer_norm)
 
     def forward(self, obs: torch.Tensor, subnet: int | list[int]) -> tuple[torch.Tensor, torch.Tensor]:
         """:return: the Gaussian's mean and clamped log-std"""
@@ -158,10 +158,10 @@ class Draws(NamedTuple):
     actor: int  # the actor subnet that the actor loss trains (at an actor update)
 
 
-def draw_subnets(n_subnets: int) -> Draws:
-    trained = int(torch.randint(n_subnets, ()))
-    target = sorted(torch.randperm(n_subnets)[:2].tolist())
-    next_action, actor = torch.randint(n_subnets, (2,)).tolist()
+def draw_subnets(subnets: int) -> Draws:
+    trained = int(torch.randint(subnets, ()))
+    target = sorted(torch.randperm(subnets)[:2].tolist())
+    next_action, actor = torch.randint(subnets, (2,)).tolist()
     return Draws(trained, target, next_action, actor)
 
 
@@ -230,7 +230,7 @@ def update(
         if actor_update:
             action, log_prob = actor.sample(obs, draw.actor, next(noises))
             critic.requires_grad_(False)  # the actor loss's gradient reaches the actions, not the critic
-            q_all = critic(obs, action, list(range(args.n_subnets)))  # (N, B, 1)
+            q_all = critic(obs, action, list(range(args.subnets)))  # (N, B, 1)
             critic.requires_grad_(True)
             actor_loss = (alpha * log_prob.unsqueeze(-1) - q_all.mean(dim=0)).mean()
             agent.actor_optimizer.zero_grad()
@@ -287,7 +287,7 @@ def main(args: Args) -> float:
         "dones": np.zeros((size, 1), np.float32),
     }
     obs, _ = env.reset(seed=args.seed)
-    subnet = int(torch.randint(args.n_subnets, ()))  # the actor subnet that drives this episode
+    subnet = int(torch.randint(args.subnets, ()))  # the actor subnet that drives this episode
     episode_return, n_updates, start = 0.0, 0, time.time()
     for t in range(args.total_timesteps):
         if t < args.learning_starts:
@@ -303,13 +303,13 @@ def main(args: Args) -> float:
         if terminated or truncated:
             print(f"t={t + 1} return={episode_return:.1f} subnet={subnet} sps={(t + 1) / (time.time() - start):.0f}")
             obs, _ = env.reset()
-            subnet, episode_return = int(torch.randint(args.n_subnets, ())), 0.0  # a fresh subnet per episode
+            subnet, episode_return = int(torch.randint(args.subnets, ())), 0.0  # a fresh subnet per episode
 
         if t + 1 >= args.learning_starts:
             G, B = args.replay_ratio, args.batch_size
             rows = rng.integers(0, min(t + 1, size), G * B)  # every minibatch of this env step in one draw
             batch = Batch(*(torch.as_tensor(buffer[key][rows]).view(G, B, -1) for key in buffer))
-            draws = [draw_subnets(args.n_subnets) for _ in range(G)]
+            draws = [draw_subnets(args.subnets) for _ in range(G)]
             due = sum((n_updates + g + 1) % args.policy_delay == 0 for g in range(G))
             noise = [torch.randn(B, action_dim) for _ in range(G + due)]
             update(agent, batch, draws, noise, n_updates, args, target_entropy)
@@ -326,7 +326,7 @@ def evaluate(actor: Actor, args: Args, low: np.ndarray, high: np.ndarray, episod
         done, total = False, 0.0
         while not done:
             with torch.no_grad():
-                mean, _ = actor(torch.as_tensor(obs, dtype=torch.float32)[None], list(range(args.n_subnets)))
+                mean, _ = actor(torch.as_tensor(obs, dtype=torch.float32)[None], list(range(args.subnets)))
                 action = torch.tanh(mean).mean(dim=0)[0].numpy()
             obs, reward, terminated, truncated, _ = env.step(low + (action + 1) / 2 * (high - low))
             total, done = total + float(reward), terminated or truncated

@@ -32,7 +32,7 @@ def main() -> None:
         "OMNetSACPolicy",
         args.env,
         learning_starts=args.learning_starts,
-        policy_kwargs=dict(n_subnets=5, sparsity=0.5),  # the paper's settings (also the defaults)
+        policy_kwargs=dict(subnets=5, sparsity=0.5),  # the paper's settings (also the defaults)
         tensorboard_log=args.logdir,
         seed=args.seed,
         verbose=1,

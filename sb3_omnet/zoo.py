@@ -30,7 +30,7 @@ from sb3_omnet.presets import ZOO_KEYS
 #: the net_arch names the samplers draw from (rl_zoo3's converter maps them to layer sizes)
 NET_ARCHS = ("small", "medium", "big")
 #: sampled values that are policy kwargs of ours, moved there after rl_zoo3's conversion
-POLICY_KWARGS = ("sparsity", "n_subnets", "dropout")
+POLICY_KWARGS = ("sparsity", "subnets", "dropout")
 
 
 class UsageError(Exception):
@@ -57,7 +57,7 @@ def sample_omnet_params(trial: optuna.Trial, n_actions: int, n_envs: int, additi
     """Optuna sampler of OMNet: sparsity and number of subnets, plus the usual SAC parameters."""
     raw = _sample_common(trial)
     raw["sparsity"] = trial.suggest_float("sparsity", 0.1, 0.9)
-    raw["n_subnets"] = trial.suggest_int("n_subnets", 2, 10)
+    raw["subnets"] = trial.suggest_int("subnets", 2, 10)
     return convert_params(raw)
 
 

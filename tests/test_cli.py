@@ -230,7 +230,7 @@ def test_optuna_tuning_samples_omnet_parameters(tmp_path):
                  "--sampler", "random", "--pruner", "none", "--n-evaluations", "1", "--eval-episodes", "1",
                  "--no-optim-plots", *TINY[:-1], cwd=tmp_path)  # fmt: skip
     report = "\n".join(p.read_text() for p in (tmp_path / "logs" / "omnet").glob("report_*.csv"))
-    assert "params_sparsity" in report and "params_n_subnets" in report, result.stdout[-2000:]
+    assert "params_sparsity" in report and "params_subnets" in report, result.stdout[-2000:]
 
 
 def test_atomic_write_keeps_the_previous_file_when_a_write_fails(tmp_path):
@@ -477,8 +477,8 @@ def test_optuna_values_convert_through_rl_zoo3_then_into_our_policy_kwargs():
     from sb3_omnet.zoo import convert_params
 
     sampled = {"one_minus_gamma": 0.01, "batch_size_pow": 8, "learning_rate": 1e-3, "tau": 0.01, "net_arch": "big",
-               "sparsity": 0.3, "n_subnets": 4}  # fmt: skip
+               "sparsity": 0.3, "subnets": 4}  # fmt: skip
     params = convert_params(sampled)
     assert params["gamma"] == pytest.approx(0.99) and params["batch_size"] == 256
-    assert params["policy_kwargs"] == {"net_arch": [400, 300], "sparsity": 0.3, "n_subnets": 4}
+    assert params["policy_kwargs"] == {"net_arch": [400, 300], "sparsity": 0.3, "subnets": 4}
     assert (params["learning_rate"], params["tau"]) == (1e-3, 0.01) and "one_minus_gamma" not in params

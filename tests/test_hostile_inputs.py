@@ -68,7 +68,7 @@ VALID_POLICY_KWARGS = {
     "layer_norm": st.booleans(),
     "eval_subnets": st.sampled_from(["mean", "per_episode", "current"]),
 }
-OMNET_POLICY_KWARGS = {"n_subnets": st.one_of(st.none(), st.integers(2, 6)), "sparsity": st.floats(0, 0.95),
+OMNET_POLICY_KWARGS = {"subnets": st.one_of(st.none(), st.integers(2, 6)), "sparsity": st.floats(0, 0.95),
                        "subnet_actor": st.booleans()}  # fmt: skip
 ENSEMBLE_POLICY_KWARGS = {"n_critics": st.integers(1, 4), "dropout": st.floats(0, 0.5)}
 

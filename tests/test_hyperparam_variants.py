@@ -13,7 +13,7 @@ from sb3_omnet import OMNetSAC
 from sb3_omnet.common.masks import SubnetMasks
 
 ROOT = Path(__file__).resolve().parents[1]
-# VARIANT of experiments/omnet_hyperparams/run.sh -> (n_subnets, sparsity)
+# VARIANT of experiments/omnet_hyperparams/run.sh -> (subnets, sparsity)
 VARIANTS = {
     "subnets2": (2, 0.5),
     "subnets8": (8, 0.5),
@@ -29,10 +29,10 @@ def masks_of(model: OMNetSAC) -> list[SubnetMasks]:
     return found
 
 
-def check_masks(model: OMNetSAC, n_subnets: int | None, sparsity: float) -> None:
+def check_masks(model: OMNetSAC, subnets: int | None, sparsity: float) -> None:
     for masks in masks_of(model):
-        assert masks.n_subnets == n_subnets and masks.sparsity == sparsity
-        assert masks.n_masks == (5 if n_subnets is None else n_subnets)  # the infinite case holds a pool of 5
+        assert masks.subnets == subnets and masks.sparsity == sparsity
+        assert masks.n_masks == (5 if subnets is None else subnets)  # the infinite case holds a pool of 5
         n, p = masks.masks[0].numel(), 1.0 - sparsity
         for k in range(masks.n_masks):  # each subnet keeps Binomial(n, 1 - S) weights: within 5 standard deviations
             assert abs(masks.masks[k].sum().item() - n * p) <= 5 * math.sqrt(n * p * (1 - p))
@@ -55,10 +55,10 @@ def cli_models(tmp_path_factory) -> dict[str, OMNetSAC]:
 
 @pytest.mark.parametrize("variant", VARIANTS)
 def test_run_script_builds_the_asked_masks(cli_models, variant):
-    n_subnets, sparsity = VARIANTS[variant]
+    subnets, sparsity = VARIANTS[variant]
     model = cli_models[variant]
-    check_masks(model, n_subnets, sparsity)
-    assert model.policy.n_subnets == n_subnets and model.policy.sparsity == sparsity
+    check_masks(model, subnets, sparsity)
+    assert model.policy.subnets == subnets and model.policy.sparsity == sparsity
     assert model.target_entropy == -4.0  # the rest of the Ant-v4 preset is kept
 
 

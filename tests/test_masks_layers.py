@@ -12,7 +12,7 @@ from tests.conftest import reference_forward
 @pytest.mark.parametrize("sparsity", [0.0, 0.3, 0.5, 0.9])
 def test_mask_density_within_binomial_bounds(sparsity):
     th.manual_seed(0)
-    masks = SubnetMasks((256, 256), n_subnets=5, sparsity=sparsity).masks
+    masks = SubnetMasks((256, 256), subnets=5, sparsity=sparsity).masks
     assert masks.dtype == th.float32 and masks.shape == (5, 256, 256) and set(masks.unique().tolist()) <= {0.0, 1.0}
     n, p = 256 * 256, 1.0 - sparsity
     std = math.sqrt(n * p * (1 - p))
@@ -25,7 +25,7 @@ def test_mask_density_within_binomial_bounds(sparsity):
 
 
 def test_masks_are_buffers_not_parameters():
-    layer = MaskedLinear(8, 4, n_subnets=3, sparsity=0.5)
+    layer = MaskedLinear(8, 4, subnets=3, sparsity=0.5)
     names = {name for name, _ in layer.named_parameters()}
     assert names == {"weight", "bias"}
     assert "subnet_masks.masks" in layer.state_dict()
@@ -45,7 +45,7 @@ def test_masks_follow_the_seed():
 @pytest.mark.parametrize("layer_norm", [True, False])
 def test_batched_members_match_one_by_one(subnets, layer_norm):
     th.manual_seed(0)
-    net = EnsembleMLP(6, 3, [32, 16], n_members=4, subnets=subnets, layer_norm=layer_norm)
+    net = EnsembleMLP(6, 3, [32, 16], n_members=4, subnet_spec=subnets, layer_norm=layer_norm)
     if layer_norm:  # non-trivial affine parameters, so a wrong member's row would show
         for norm in net.norms:
             th.nn.init.normal_(norm.weight)
@@ -69,7 +69,7 @@ def test_more_members_than_subnets(members):
     """A subnet per row (the TD targets' a' of many steps, per-env rollouts): the same values and gradients as
     masking each row's weight with its own mask."""
     th.manual_seed(0)
-    layer = MaskedLinear(5, 3, n_subnets=4, sparsity=0.5)
+    layer = MaskedLinear(5, 3, subnets=4, sparsity=0.5)
     xs = th.randn(6, 7, 5)
     out = layer(xs, members)
     rows = th.as_tensor(members).tolist()
@@ -84,7 +84,7 @@ def test_more_members_than_subnets(members):
 
 def test_gradient_of_one_subnet_stays_inside_its_mask():
     th.manual_seed(0)
-    net = EnsembleMLP(5, 1, [16], subnets=(4, 0.5))
+    net = EnsembleMLP(5, 1, [16], subnet_spec=(4, 0.5))
     net(th.randn(7, 5), th.tensor([2])).sum().backward()
     for linear in net.linears:
         outside = linear.subnet_masks.masks[2] == 0
@@ -93,7 +93,7 @@ def test_gradient_of_one_subnet_stays_inside_its_mask():
 
 
 def test_detached_pass_gives_gradient_to_inputs_only():
-    net = EnsembleMLP(5, 1, [16], subnets=(4, 0.5), layer_norm=True)
+    net = EnsembleMLP(5, 1, [16], subnet_spec=(4, 0.5), layer_norm=True)
     x = th.randn(7, 5, requires_grad=True)
     net(x, detach=True).mean().backward()
     assert x.grad is not None and x.grad.abs().sum() > 0
@@ -131,7 +131,7 @@ CUDA = pytest.param("cuda", marks=pytest.mark.skipif(not th.cuda.is_available(),
 
 def _masked_setup(optimizer_class, device="cpu", **kwargs):
     th.manual_seed(0)
-    layer = MaskedLinear(6, 4, n_subnets=3, sparsity=0.5).to(device)
+    layer = MaskedLinear(6, 4, subnets=3, sparsity=0.5).to(device)
     other = th.nn.Parameter(th.randn(4, device=device))  # an unmasked parameter in the same optimizer
     optimizer = optimizer_class([layer.weight, layer.bias, other], lr=0.01, **kwargs)
     return layer, other, optimizer

@@ -27,7 +27,7 @@ def test_paper_defaults():
     assert (model.gradient_steps, model.policy_delay, model.batch_size, model.learning_starts) == (20, 20, 256, 5000)
     assert (model.learning_rate, model.tau, model.gamma, model.ent_coef) == (3e-4, 0.005, 0.99, "auto")
     assert (model.n_updated_members, model.n_target_members, model.actor_q_reduction) == (1, 2, "mean")
-    assert model.critic.n_members == 5 and model.actor.n_subnets == 5
+    assert model.critic.n_members == 5 and model.actor.n_members == 5
     for net in (model.critic.q_net, model.actor.mlp):
         assert net.norms is not None and [layer.out_features for layer in net.linears][:2] == [256, 256]
         for _, masks in net.masked_weights():
@@ -253,7 +253,7 @@ def test_deterministic_predict_modes():
     first, _ = model.predict(obs, episode_start=np.ones(4, bool), deterministic=True)
     same, _ = model.predict(obs, episode_start=np.zeros(4, bool), deterministic=True)
     np.testing.assert_allclose(first, same)
-    chosen = model.actor.acting.subnets(4, deterministic=True).numpy()
+    chosen = model.actor.acting.members(4, deterministic=True).numpy()
     np.testing.assert_allclose(first, per_subnet[chosen, np.arange(4)], rtol=1e-5, atol=1e-6)
 
 
@@ -265,7 +265,7 @@ def test_dense_actor_variant():
 
 
 def test_infinite_subnets_resample_masks():
-    model = small_model(policy_kwargs=dict(n_subnets=None), learning_starts=50, gradient_steps=2)
+    model = small_model(policy_kwargs=dict(subnets=None), learning_starts=50, gradient_steps=2)
     masks = model.critic.q_net.masked_weights()[1][1]
     before = masks.masks.clone()
     model.learn(60)
@@ -335,8 +335,8 @@ def test_learn_logs_subnet_statistics(tmp_path):
     [
         (dict(sparsity=1.0), "sparsity=1.0"),
         (dict(sparsity=-0.1), "sparsity=-0.1"),
-        (dict(n_subnets=1), "n_subnets=1"),
-        (dict(n_subnets=2.5), "n_subnets=2.5"),
+        (dict(subnets=1), "subnets=1"),
+        (dict(subnets=2.5), "subnets=2.5"),
         (dict(subnet_actor="yes"), "subnet_actor='yes'"),
         (dict(eval_subnets="best"), "eval_subnets='best'"),
         (dict(net_arch=[64, -1]), "net_arch"),
@@ -436,3 +436,26 @@ def test_model_saved_before_the_renaming_loads(tmp_path, random_length_env):
     assert th.equal(loaded.actor.acting.episode_counts, model.actor.acting.episode_counts)
     assert loaded.actor.acting.episode_counts.sum() > 0
     loaded.learn(20, reset_num_timesteps=False)  # and it trains on
+
+
+def test_a_model_saved_with_n_subnets_loads_and_keeps_its_subnets():
+    """tests/data/omnet_saved_with_n_subnets.zip was written by the code before the rename (commit 4f3f9f5):
+    policy_kwargs=dict(n_subnets=3, sparsity=0.4, net_arch=[8, 8]) on Pendulum-v1, 100 env steps."""
+    from pathlib import Path
+
+    path = Path(__file__).parent / "data" / "omnet_saved_with_n_subnets.zip"
+    with pytest.warns(DeprecationWarning, match="n_subnets is now called subnets"):
+        loaded = OMNetSAC.load(path, env=gym.make("Pendulum-v1"))
+    assert loaded.policy.subnets == 3 and loaded.critic.n_members == 3 and loaded.actor.n_members == 3
+    for net in (loaded.critic.q_net, loaded.actor.mlp):
+        for _, masks in net.masked_weights():
+            assert (masks.subnets, masks.sparsity, masks.n_masks) == (3, 0.4, 3)
+    assert loaded.policy._get_constructor_parameters()["subnets"] == 3
+    loaded.learn(20, reset_num_timesteps=False)
+
+
+def test_n_subnets_is_read_as_subnets_and_a_conflict_is_an_error():
+    with pytest.warns(DeprecationWarning, match="give subnets="):
+        assert small_model(policy_kwargs=dict(n_subnets=4)).critic.n_members == 4
+    with pytest.raises(ValueError, match="subnets=3 and n_subnets=4: the same parameter twice"):
+        small_model(policy_kwargs=dict(subnets=3, n_subnets=4))

@@ -30,7 +30,7 @@ MBPO_TARGET_ENTROPY = {"Hopper-v4": -1.0, "Walker2d-v4": -3.0, "Ant-v4": -4.0, "
 @pytest.mark.parametrize("subnets", [None, (5, 0.5)])
 def test_xavier_init_of_stacked_and_masked_layers(subnets):
     th.manual_seed(0)
-    net = EnsembleMLP(40, 6, [300, 200], n_members=3, subnets=subnets, init="xavier", out_heads=2)
+    net = EnsembleMLP(40, 6, [300, 200], n_members=3, subnet_spec=subnets, init="xavier", out_heads=2)
     for layer in net.linears:
         bound = math.sqrt(6.0 / (layer.in_features + layer.out_features // layer.heads))
         weight = layer.weight.detach()
@@ -43,7 +43,7 @@ def test_xavier_init_of_stacked_and_masked_layers(subnets):
 
 def test_torch_init_is_the_default_and_unchanged():
     th.manual_seed(0)
-    net = EnsembleMLP(40, 6, [300], subnets=(5, 0.5))
+    net = EnsembleMLP(40, 6, [300], subnet_spec=(5, 0.5))
     for layer in net.linears:
         bound = 1.0 / math.sqrt(layer.in_features)  # torch.nn.Linear's bound, for weights and biases
         assert layer.init == "torch" and layer.weight.abs().max() <= bound and layer.bias.abs().max() > 0
@@ -231,7 +231,7 @@ def test_action_gradient_stats_on_masked_subnets_match_autograd_per_subnet():
     th.manual_seed(0)
     obs_space = spaces.Box(-1, 1, (3,), np.float32)
     critic = EnsembleCritic(
-        obs_space, spaces.Box(-1, 1, (2,), np.float32), [16], FlattenExtractor(obs_space), 3, subnets=(4, 0.5)
+        obs_space, spaces.Box(-1, 1, (2,), np.float32), [16], FlattenExtractor(obs_space), 3, subnet_spec=(4, 0.5)
     )
     obs, actions = th.randn(5, 3), th.rand(5, 2)
     grads = []

@@ -98,7 +98,7 @@ def test_actor_and_policy_save_and_load_on_their_own(name, tmp_path):
         expected = model.actor(th.as_tensor(obs), deterministic=True)
     model.actor.save(str(tmp_path / "actor.pt"))
     actor = type(model.actor).load(str(tmp_path / "actor.pt"))
-    assert isinstance(actor, EnsembleActor) and actor.n_subnets == model.actor.n_subnets
+    assert isinstance(actor, EnsembleActor) and actor.n_members == model.actor.n_members
     _assert_same_state(model.actor.state_dict(), actor.state_dict())
     with th.no_grad():
         th.testing.assert_close(actor(th.as_tensor(obs), deterministic=True), expected, rtol=0, atol=0)

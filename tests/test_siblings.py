@@ -174,7 +174,7 @@ def test_paper_hyperparams():
         assert paper_hyperparams("sindroq", env)["policy_kwargs"]["dropout"] == sindroq[env]
         assert paper_hyperparams("redq", env)["target_entropy"] == redq[env]
         omnet = paper_hyperparams("omnet", env)
-        assert omnet["policy_kwargs"]["n_subnets"] == 5 and omnet["policy_kwargs"]["sparsity"] == 0.5
+        assert omnet["policy_kwargs"]["subnets"] == 5 and omnet["policy_kwargs"]["sparsity"] == 0.5
         assert (omnet["gradient_steps"], omnet["policy_delay"], omnet["learning_starts"]) == (20, 20, 5000)
     assert paper_hyperparams("droq", "Pendulum-v1")["policy_kwargs"]["dropout"] == 0.01
     assert paper_hyperparams("redq", "MountainCarContinuous-v0")["target_entropy"] == "auto"

@@ -38,7 +38,7 @@ def test_expand_grid_labels_folders_and_policy_kwargs():
     params = dict(p.split(":", 1) for p in sparse.hyperparams)
     policy_kwargs = eval(params["policy_kwargs"])
     # merged into the preset policy kwargs of omnet on Pendulum-v1, not replacing them
-    assert policy_kwargs == {"n_subnets": 5, "sparsity": 0.3, "layer_norm": True, "net_arch": [256, 256]}
+    assert policy_kwargs == {"subnets": 5, "sparsity": 0.3, "layer_norm": True, "net_arch": [256, 256]}
     argv = sparse.train_argv("root")
     assert argv[argv.index("--run-folder") + 1] == str(Path("root/omnet-s0.3/omnet/Pendulum-v1_1"))
     assert argv[argv.index("-n") + 1] == "1000" and argv[argv.index("--seed") + 1] == "0"
@@ -77,7 +77,7 @@ def test_shipped_grids_expand():
     hopper_small = {t.algo: t.hyperparams for t in expand(load_grid("hopper_small"))}
     assert ablations["omnet"] == hopper_small["omnet"]  # the reference repeats hopper_small's OMNet runs
     infinite = [t for t in expand(load_grid("subnets")) if t.label == "omnet-subnetsNone"]
-    assert infinite and all("'n_subnets': None" in t.hyperparams[0] for t in infinite)
+    assert infinite and all("'subnets': None" in t.hyperparams[0] for t in infinite)
 
 
 def _sweep(*args: str, timeout: float = 600) -> subprocess.CompletedProcess:

@@ -15,4 +15,4 @@ case "$VARIANT" in
 esac
 here=$(dirname "$0")
 LABEL="omnet-$VARIANT" exec bash "$here/../mujoco_tasks/run.sh" "$RUNS" omnet Ant-v4 "$SEED" \
-  -params "policy_kwargs:dict(init='xavier', n_subnets=$subnets, sparsity=$sparsity, layer_norm=True, net_arch=[256, 256])"
+  -params "policy_kwargs:dict(init='xavier', subnets=$subnets, sparsity=$sparsity, layer_norm=True, net_arch=[256, 256])"

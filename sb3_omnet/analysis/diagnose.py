@@ -39,7 +39,7 @@ def model_diagnostics(model: EnsembleSAC, observations: th.Tensor) -> dict[str, 
     actor = model.actor
     model.policy.set_training_mode(True)  # as in training: DroQ's dropout stays on
     per_subnet = []
-    for subnet in range(actor.n_subnets) if actor.has_subnets else [None]:
+    for subnet in range(actor.n_members) if actor.has_subnets else [None]:
         with th.no_grad():
             actions, log_prob = actor.action_log_prob(observations, None if subnet is None else [subnet])
         stats = policy_stats(log_prob, actor.action_dist)

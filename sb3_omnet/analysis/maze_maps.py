@@ -117,12 +117,12 @@ def subnet_paths(model: Any, max_steps: int = 50) -> np.ndarray:
 
     :param model: an ``OMNetSAC`` (or any algorithm of this package) trained on ``PointMaze2D-v0``
     :param max_steps: the episode limit
-    :return: positions, shape (n_subnets, max_steps + 1, 2); a path that reaches the goal repeats its last point
+    :return: positions, shape (subnets, max_steps + 1, 2); a path that reaches the goal repeats its last point
     """
     import gymnasium as gym
 
     actor = model.actor
-    n_paths = actor.n_subnets if actor.has_subnets else 1
+    n_paths = actor.n_members if actor.has_subnets else 1
     envs = [gym.make("PointMaze2D-v0").unwrapped for _ in range(n_paths)]
     positions = np.array([env.reset(seed=0)[0] for env in envs], dtype=np.float32)
     paths, done = [positions.copy()], np.zeros(n_paths, dtype=bool)

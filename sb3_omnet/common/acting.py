@@ -23,22 +23,22 @@ class ActingSubnets:
 
     Indices are drawn from the global torch generator (on the CPU: drawing costs no device sync) and kept on the CPU.
 
-    :param n_subnets: number of actor subnets
+    :param subnets: number of actor subnets
     :param eval_subnets: what acts outside training rollouts
     """
 
-    def __init__(self, n_subnets: int, eval_subnets: EvalSubnets = "mean") -> None:
+    def __init__(self, subnets: int, eval_subnets: EvalSubnets = "mean") -> None:
         if eval_subnets not in EVAL_SUBNETS:
             raise ValueError(f"eval_subnets={eval_subnets!r} is not allowed: use one of {EVAL_SUBNETS}")
-        self.n_subnets, self.eval_subnets = n_subnets, eval_subnets
+        self.subnets, self.eval_subnets = subnets, eval_subnets
         self.rollout: th.Tensor | None = None  # (n_envs,): the subnet of each env's current training episode
-        self.episode_counts = th.zeros(n_subnets, dtype=th.long)  # training episodes each subnet drove to their end
+        self.episode_counts = th.zeros(subnets, dtype=th.long)  # training episodes each subnet drove to their end
         self._evaluation: th.Tensor | None = None  # (n_envs,): the subnet of each env's current predict episode
         self._in_rollout = False
 
     def draw(self, n: int) -> th.Tensor:
         """:return: ``n`` subnet indices drawn uniformly"""
-        return th.randint(self.n_subnets, (n,))
+        return th.randint(self.subnets, (n,))
 
     def start_rollouts(self, n_envs: int) -> None:
         """One fresh subnet per env, for episodes that start now (the envs were reset)."""
@@ -54,7 +54,7 @@ class ActingSubnets:
         assert self.rollout is not None, "start_rollouts comes first"
         index = th.as_tensor(envs, dtype=th.long)
         finished = self.rollout[index]
-        self.episode_counts += th.bincount(finished, minlength=self.n_subnets)
+        self.episode_counts += th.bincount(finished, minlength=self.subnets)
         self.rollout[index] = self.draw(len(envs))
         return finished.tolist()
 
@@ -86,7 +86,7 @@ class ActingSubnets:
             starts = th.as_tensor(np.flatnonzero(episode_start))
             self._evaluation[starts] = self.draw(len(starts))
 
-    def subnets(self, batch: int, deterministic: bool) -> th.Tensor | None:
+    def members(self, batch: int, deterministic: bool) -> th.Tensor | None:
         """
         :param batch: number of observations (one per env) the actor acts on
         :return: the subnet of each observation, shape ``(batch,)``, or ``None``: the mean of every subnet's

@@ -388,7 +388,7 @@ class EnsembleSAC(SAC):
         self._batch_norm_stats_target = get_parameters_by_name(self.critic_target, ["running_"])
         self.critic_update_counts = th.zeros(n_members, dtype=th.long, device=self.device)
         self.skipped_updates = 0
-        self.actor_update_counts = th.zeros(self.actor.n_subnets, dtype=th.long, device=self.device)
+        self.actor_update_counts = th.zeros(self.actor.n_members, dtype=th.long, device=self.device)
 
     @classmethod
     def load(
@@ -486,7 +486,7 @@ class EnsembleSAC(SAC):
 
         actor_subnets = None
         if self.actor.has_subnets:
-            actor_subnets = th.randint(self.actor.n_subnets, (2, gradient_steps, 1))
+            actor_subnets = th.randint(self.actor.n_members, (2, gradient_steps, 1))
         return Draws(
             subset(self.n_updated_members),
             subset(self.n_target_members),
@@ -495,7 +495,7 @@ class EnsembleSAC(SAC):
         )
 
     def _resample_infinite_masks(self) -> None:
-        """With ``n_subnets=None``: fresh masks for this gradient step (the target critic uses the critic's)."""
+        """With ``subnets=None``: fresh masks for this gradient step (the target critic uses the critic's)."""
         for net in (self.critic.q_net, self.actor.mlp):
             if net.masked and net.masked_weights()[0][1].infinite:
                 net.resample_masks_()
@@ -597,7 +597,7 @@ class EnsembleSAC(SAC):
         return optimizers if self.ent_coef_optimizer is None else [*optimizers, self.ent_coef_optimizer]
 
     def _has_infinite_masks(self) -> bool:
-        """Whether actor or critic draws a fresh mask for every forward pass (``n_subnets=None``)."""
+        """Whether actor or critic draws a fresh mask for every forward pass (``subnets=None``)."""
         return any(masks.infinite for _, masks in self.critic.q_net.masked_weights() + self.actor.mlp.masked_weights())
 
     def reset_networks(self) -> None:

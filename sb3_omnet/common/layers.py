@@ -132,7 +132,7 @@ class MaskedLinear(MemberLinear):
 
     :param in_features: input size
     :param out_features: output size
-    :param n_subnets: number of subnetworks, or ``None`` for a fresh mask at every forward pass
+    :param subnets: number of subnetworks, or ``None`` for a fresh mask at every forward pass
     :param sparsity: probability that a weight is outside a given subnet
     :param init: weight initialisation (:data:`Init`) of the shared weight matrix, with the dense layer's fans
     :param heads: equal output heads side by side, each initialised as a layer of its own
@@ -142,14 +142,14 @@ class MaskedLinear(MemberLinear):
         self,
         in_features: int,
         out_features: int,
-        n_subnets: int | None,
+        subnets: int | None,
         sparsity: float,
         init: Init = "torch",
         heads: int = 1,
     ) -> None:
         super().__init__()
         self.in_features, self.out_features, self.init, self.heads = in_features, out_features, init, heads
-        self.subnet_masks = SubnetMasks((in_features, out_features), n_subnets, sparsity)
+        self.subnet_masks = SubnetMasks((in_features, out_features), subnets, sparsity)
         self.weight = nn.Parameter(th.empty(in_features, out_features))
         self.bias = nn.Parameter(th.empty(1, out_features))
         self.reset_parameters()
@@ -208,8 +208,8 @@ class EnsembleMLP(nn.Module):
     :param in_dim: input size
     :param out_dim: output size
     :param net_arch: hidden layer sizes
-    :param n_members: number of independent members (ignored when ``subnets`` is given)
-    :param subnets: ``(n_subnets, sparsity)`` to make the members masked views of one shared network
+    :param n_members: number of independent members (ignored when ``subnet_spec`` is given)
+    :param subnet_spec: ``(subnets, sparsity)`` to make the members masked views of one shared network
     :param layer_norm: add layer normalisation to every hidden layer
     :param dropout: dropout probability of every hidden layer (0 disables it)
     :param activation_fn: activation of the hidden layers
@@ -223,7 +223,7 @@ class EnsembleMLP(nn.Module):
         out_dim: int,
         net_arch: list[int],
         n_members: int = 1,
-        subnets: tuple[int | None, float] | None = None,
+        subnet_spec: tuple[int | None, float] | None = None,
         layer_norm: bool = False,
         dropout: float = 0.0,
         activation_fn: type[nn.Module] = nn.ReLU,
@@ -233,15 +233,15 @@ class EnsembleMLP(nn.Module):
         super().__init__()
         sizes = [in_dim, *net_arch, out_dim]
         heads = [1] * len(net_arch) + [out_heads]
-        if subnets is None:
+        if subnet_spec is None:
             linears: list[MemberLinear] = [
                 StackedLinear(i, o, n_members, init, h) for (i, o), h in zip(pairwise(sizes), heads)
             ]
         else:
-            linears = [MaskedLinear(i, o, *subnets, init, h) for (i, o), h in zip(pairwise(sizes), heads)]
+            linears = [MaskedLinear(i, o, *subnet_spec, init, h) for (i, o), h in zip(pairwise(sizes), heads)]
         self.linears = nn.ModuleList(linears)
         # shared networks share their LayerNorm too: one affine transform for all subnets
-        norm_sets = n_members if subnets is None else 1
+        norm_sets = n_members if subnet_spec is None else 1
         self.norms = nn.ModuleList([MemberLayerNorm(h, norm_sets) for h in net_arch]) if layer_norm else None
         self.dropout = float(dropout)
         # in place where the activation allows it: it always acts on a fresh intermediate that no backward needs

@@ -39,16 +39,16 @@ def select_members(stack: th.Tensor, members: Members) -> th.Tensor:
     return th.index_select(stack, 0, th.as_tensor(members, device=stack.device))
 
 
-def check_subnet_config(n_subnets: int | None, sparsity: float) -> None:
+def check_subnet_config(subnets: int | None, sparsity: float) -> None:
     """
     Raise ``ValueError`` for a number of subnets or a sparsity OMNet cannot use.
 
-    :param n_subnets: number of subnetworks (an int >= 2), or ``None`` for a fresh mask at every forward pass
+    :param subnets: number of subnetworks (an int >= 2), or ``None`` for a fresh mask at every forward pass
     :param sparsity: probability that a weight is masked out, in [0, 1)
     """
-    if n_subnets is not None and (not is_int(n_subnets) or n_subnets < 2):
+    if subnets is not None and (not is_int(subnets) or subnets < 2):
         raise ValueError(
-            f"n_subnets={n_subnets!r} is not allowed: use an int >= 2, or None for a fresh random mask "
+            f"subnets={subnets!r} is not allowed: use an int >= 2, or None for a fresh random mask "
             "at every forward pass (the paper's 'one is infinity' ablation)"
         )
     if isinstance(sparsity, bool) or not isinstance(sparsity, (int, float)) or not 0.0 <= float(sparsity) < 1.0:
@@ -65,23 +65,23 @@ class SubnetMasks(nn.Module):
     ``set_parameters``). Loading rounds whatever was loaded to 0/1 (an entry >= 0.5 is inside the subnet), so
     the masks stay binary whatever values a user puts in. Float, because on CPU the forward pass's multiply by a
     0/1 float tensor is many times faster than selecting with a boolean one.
-    With ``n_subnets=None`` (infinitely many subnets) the buffer holds ``pool_size`` masks that
+    With ``subnets=None`` (infinitely many subnets) the buffer holds ``pool_size`` masks that
     :meth:`resample_` redraws before every use.
 
     :param shape: shape of the masked weight tensor
-    :param n_subnets: number of subnetworks, or ``None`` for fresh masks at every forward pass
+    :param subnets: number of subnetworks, or ``None`` for fresh masks at every forward pass
     :param sparsity: probability that an entry is masked out (0 keeps every weight in every subnet)
-    :param pool_size: how many masks to hold when ``n_subnets`` is ``None``
+    :param pool_size: how many masks to hold when ``subnets`` is ``None``
     """
 
     masks: th.Tensor
 
-    def __init__(self, shape: tuple[int, ...], n_subnets: int | None, sparsity: float, pool_size: int = 5) -> None:
+    def __init__(self, shape: tuple[int, ...], subnets: int | None, sparsity: float, pool_size: int = 5) -> None:
         super().__init__()
-        check_subnet_config(n_subnets, sparsity)
-        self.n_subnets = n_subnets
+        check_subnet_config(subnets, sparsity)
+        self.subnets = subnets
         self.sparsity = float(sparsity)
-        n_masks = pool_size if n_subnets is None else n_subnets
+        n_masks = pool_size if subnets is None else subnets
         self.register_buffer("masks", self._draw((n_masks, *shape), self.sparsity, device=None))
         self.register_load_state_dict_post_hook(lambda module, _: module.binarize_())
 
@@ -92,11 +92,11 @@ class SubnetMasks(nn.Module):
     @property
     def infinite(self) -> bool:
         """True when every forward pass is meant to see a fresh mask."""
-        return self.n_subnets is None
+        return self.subnets is None
 
     @property
     def n_masks(self) -> int:
-        """Number of masks held (``n_subnets``, or the pool size in the infinite case)."""
+        """Number of masks held (``subnets``, or the pool size in the infinite case)."""
         return self.masks.shape[0]
 
     def select(self, members: Members) -> th.Tensor:
@@ -117,4 +117,4 @@ class SubnetMasks(nn.Module):
         self.masks.copy_(self._draw(tuple(self.masks.shape), self.sparsity, self.masks.device))
 
     def extra_repr(self) -> str:
-        return f"n_subnets={self.n_subnets}, sparsity={self.sparsity}, shape={tuple(self.masks.shape[1:])}"
+        return f"subnets={self.subnets}, sparsity={self.sparsity}, shape={tuple(self.masks.shape[1:])}"

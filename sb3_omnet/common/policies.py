@@ -20,13 +20,13 @@ from sb3_omnet.common.masks import Members
 from sb3_omnet.common.observations import batch_size, map_observations
 from sb3_omnet.common.validation import check_int
 
-SubnetSpec = tuple[int | None, float]  # (n_subnets, sparsity)
+SubnetSpec = tuple[int | None, float]  # (subnets, sparsity)
 
 
 class EnsembleCritic(BaseModel):
     """
     Q-function ensemble evaluated in one batched pass: ``n_critics`` independent networks (stacked weights),
-    or the subnets of ONE masked network when ``subnets`` is given (OMNet).
+    or the subnets of ONE masked network when ``subnet_spec`` is given (OMNet).
 
     :param observation_space: observation space
     :param action_space: action space
@@ -35,8 +35,8 @@ class EnsembleCritic(BaseModel):
     :param features_dim: size of the extracted features
     :param activation_fn: activation of the hidden layers
     :param normalize_images: whether to divide image observations by 255
-    :param n_critics: number of independent critics (ignored when ``subnets`` is given)
-    :param subnets: ``(n_subnets, sparsity)``: the members are masked views of one network
+    :param n_critics: number of independent critics (ignored when ``subnet_spec`` is given)
+    :param subnet_spec: ``(subnets, sparsity)``: the members are masked views of one network
     :param layer_norm: layer normalisation in every hidden layer
     :param dropout: dropout probability in every hidden layer (DroQ)
     :param init: weight initialisation (:data:`~sb3_omnet.common.layers.Init`)
@@ -56,7 +56,7 @@ class EnsembleCritic(BaseModel):
         activation_fn: type[nn.Module] = nn.ReLU,
         normalize_images: bool = True,
         n_critics: int = 2,
-        subnets: SubnetSpec | None = None,
+        subnet_spec: SubnetSpec | None = None,
         layer_norm: bool = False,
         dropout: float = 0.0,
         init: Init = "torch",
@@ -67,13 +67,14 @@ class EnsembleCritic(BaseModel):
         )
         self.share_features_extractor = share_features_extractor
         self.net_arch, self.features_dim, self.activation_fn = net_arch, features_dim, activation_fn
-        self.n_critics, self.subnets, self.layer_norm, self.dropout, self.init = n_critics, subnets, layer_norm, dropout, init
+        self.n_critics, self.subnet_spec, self.layer_norm = n_critics, subnet_spec, layer_norm
+        self.dropout, self.init = dropout, init
         self.q_net = EnsembleMLP(
             features_dim + get_action_dim(action_space),
             1,
             net_arch,
             n_members=n_critics,
-            subnets=subnets,
+            subnet_spec=subnet_spec,
             layer_norm=layer_norm,
             dropout=dropout,
             activation_fn=activation_fn,
@@ -109,7 +110,7 @@ class EnsembleCritic(BaseModel):
             features_dim=self.features_dim,
             activation_fn=self.activation_fn,
             n_critics=self.n_critics,
-            subnets=self.subnets,
+            subnet_spec=self.subnet_spec,
             layer_norm=self.layer_norm,
             dropout=self.dropout,
             init=self.init,
@@ -125,7 +126,7 @@ class EnsembleCritic(BaseModel):
 class EnsembleActor(BasePolicy):
     """
     SAC's squashed-Gaussian actor on an :class:`EnsembleMLP` trunk with a single member, or with
-    N masked subnets of one network (OMNet's actor) when ``subnets`` is given.
+    N masked subnets of one network (OMNet's actor) when ``subnet_spec`` is given.
 
     Which subnet acts is :attr:`acting`'s choice (:class:`~sb3_omnet.common.acting.ActingSubnets`: one subnet per
     episode of each env in training rollouts, ``eval_subnets`` elsewhere); ``None`` for a dense actor, and for
@@ -138,7 +139,7 @@ class EnsembleActor(BasePolicy):
     :param features_dim: size of the extracted features
     :param activation_fn: activation of the hidden layers
     :param normalize_images: whether to divide image observations by 255
-    :param subnets: ``(n_subnets, sparsity)`` for a subnet actor, ``None`` for a dense one
+    :param subnet_spec: ``(subnets, sparsity)`` for a subnet actor, ``None`` for a dense one
     :param layer_norm: layer normalisation in every hidden layer
     :param eval_subnets: which subnet(s) :meth:`predict` uses outside rollouts
     :param init: weight initialisation (:data:`~sb3_omnet.common.layers.Init`); the mean and log-std heads are
@@ -164,7 +165,7 @@ class EnsembleActor(BasePolicy):
         features_dim: int,
         activation_fn: type[nn.Module] = nn.ReLU,
         normalize_images: bool = True,
-        subnets: SubnetSpec | None = None,
+        subnet_spec: SubnetSpec | None = None,
         layer_norm: bool = False,
         eval_subnets: EvalSubnets = "mean",
         init: Init = "torch",
@@ -183,7 +184,7 @@ class EnsembleActor(BasePolicy):
         )
         self.action_dim = get_action_dim(action_space)
         self.net_arch, self.features_dim, self.activation_fn = net_arch, features_dim, activation_fn
-        self.subnets, self.layer_norm, self.init = subnets, layer_norm, init
+        self.subnet_spec, self.layer_norm, self.init = subnet_spec, layer_norm, init
         self.use_sde, self.log_std_init, self.full_std, self.use_expln, self.clip_mean = (
             use_sde, log_std_init, full_std, use_expln, clip_mean
         )  # fmt: skip
@@ -193,7 +194,7 @@ class EnsembleActor(BasePolicy):
             features_dim,
             heads * self.action_dim,
             net_arch,
-            subnets=subnets,
+            subnet_spec=subnet_spec,
             layer_norm=layer_norm,
             activation_fn=activation_fn,
             init=init,
@@ -214,8 +215,9 @@ class EnsembleActor(BasePolicy):
         self._unused_eval_subnets: EvalSubnets | None = eval_subnets if self.acting is None else None
 
     @property
-    def n_subnets(self) -> int:
-        """Number of actor subnets (1 for a dense actor; the mask pool size in the infinite case)."""
+    def n_members(self) -> int:
+        """Number of actor subnets the batched network evaluates (1 for a dense actor; the mask pool size in the
+        infinite case)."""
         return self.mlp.n_members
 
     @property
@@ -237,7 +239,7 @@ class EnsembleActor(BasePolicy):
             features_extractor=self.features_extractor,
             features_dim=self.features_dim,
             activation_fn=self.activation_fn,
-            subnets=self.subnets,
+            subnet_spec=self.subnet_spec,
             layer_norm=self.layer_norm,
             eval_subnets=self.eval_subnets,
             init=self.init,
@@ -332,13 +334,13 @@ class EnsembleActor(BasePolicy):
     def forward(self, obs: PyTorchObs, deterministic: bool = False) -> th.Tensor:
         members: th.Tensor | None = None  # the dense actor's one member
         if self.acting is not None:
-            members = self.acting.subnets(batch_size(obs), deterministic)
+            members = self.acting.members(batch_size(obs), deterministic)
             if members is None:  # the mean of every subnet's deterministic action
                 mean, _, _ = self.dist_params(obs, None)
                 return th.tanh(mean).mean(dim=0)
         elif self.has_subnets:  # infinitely many subnets: fresh masks, one per observation
             self.mlp.resample_masks_()
-            members = th.arange(batch_size(obs)) % self.n_subnets
+            members = th.arange(batch_size(obs)) % self.n_members
         mean, log_std, latent = self.dist_params(obs, members)
         if isinstance(self.action_dist, StateDependentNoiseDistribution):
             # gSDE: each env's noise from its exploration matrix and its subnet's latent features
@@ -360,8 +362,8 @@ class EnsembleSACPolicy(SACPolicy):
     :param net_arch: hidden layer sizes, a list for both or ``dict(pi=[...], qf=[...])``
     :param activation_fn: activation of the hidden layers
     :param n_critics: number of independent critics (ignored when ``critic_subnets`` is given)
-    :param critic_subnets: ``(n_subnets, sparsity)``: one critic network holding that many subnets
-    :param actor_subnets: ``(n_subnets, sparsity)`` for a subnet actor, ``None`` for a dense actor
+    :param critic_subnets: ``(subnets, sparsity)``: one critic network holding that many subnets
+    :param actor_subnets: ``(subnets, sparsity)`` for a subnet actor, ``None`` for a dense actor
     :param layer_norm: layer normalisation in the hidden layers of actor and critic
     :param actor_layer_norm: layer normalisation in the actor (``None``: as ``layer_norm``)
     :param dropout: dropout probability in the critic's hidden layers (DroQ)
@@ -481,7 +483,7 @@ class EnsembleSACPolicy(SACPolicy):
         layer_norm = self._ensemble_kwargs["actor_layer_norm"]
         return EnsembleActor(
             **kwargs,
-            subnets=self._ensemble_kwargs["actor_subnets"],
+            subnet_spec=self._ensemble_kwargs["actor_subnets"],
             layer_norm=self._ensemble_kwargs["layer_norm"] if layer_norm is None else layer_norm,
             eval_subnets=self._eval_subnets,
             init=self._ensemble_kwargs["init"],
@@ -491,7 +493,7 @@ class EnsembleSACPolicy(SACPolicy):
     def make_critic(self, features_extractor: BaseFeaturesExtractor | None = None) -> EnsembleCritic:  # type: ignore[override]
         kwargs = self._update_features_extractor(self.critic_kwargs, features_extractor)
         kwargs.update(
-            subnets=self._ensemble_kwargs["critic_subnets"],
+            subnet_spec=self._ensemble_kwargs["critic_subnets"],
             layer_norm=self._ensemble_kwargs["layer_norm"],
             dropout=self._ensemble_kwargs["dropout"],
             init=self._ensemble_kwargs["init"],

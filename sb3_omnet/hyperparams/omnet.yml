@@ -11,7 +11,7 @@ Hopper-v4: &paper
   learning_rate: 3.0e-4
   gradient_steps: 20
   policy_delay: 20
-  policy_kwargs: "dict(init='xavier', n_subnets=5, sparsity=0.5, layer_norm=True, net_arch=[256, 256])"
+  policy_kwargs: "dict(init='xavier', subnets=5, sparsity=0.5, layer_norm=True, net_arch=[256, 256])"
   target_entropy: -1.0
 Walker2d-v4: &walker2d_v4
   <<: *paper
@@ -28,14 +28,14 @@ PointMaze2D-v0:
   learning_starts: 1000
   # every position reached, for the visitation maps (sb3-omnet maze-visitation)
   callback: sb3_omnet.analysis.visitation.PositionRecorder
-  policy_kwargs: "dict(n_subnets=5, sparsity=0.5, layer_norm=True, net_arch=[256, 256])"
+  policy_kwargs: "dict(subnets=5, sparsity=0.5, layer_norm=True, net_arch=[256, 256])"
   target_entropy: 'auto'
 # a quick smoke task
 Pendulum-v1:
   <<: *paper
   n_timesteps: 5000
   learning_starts: 1000
-  policy_kwargs: "dict(n_subnets=5, sparsity=0.5, layer_norm=True, net_arch=[256, 256])"
+  policy_kwargs: "dict(subnets=5, sparsity=0.5, layer_norm=True, net_arch=[256, 256])"
   target_entropy: 'auto'
 # gymnasium 1.x's v5 MuJoCo envs: the values of their v4 entries (the paper ran v4; docs/presets.md says how
 # the v5 envs differ)
@@ -45,5 +45,5 @@ Ant-v5: *ant_v4
 Humanoid-v5: *humanoid_v4
 default:
   <<: *paper
-  policy_kwargs: "dict(n_subnets=5, sparsity=0.5, layer_norm=True, net_arch=[256, 256])"
+  policy_kwargs: "dict(subnets=5, sparsity=0.5, layer_norm=True, net_arch=[256, 256])"
   target_entropy: 'auto'

@@ -3,7 +3,7 @@ OMNetSAC: SAC whose critic and actor are each ONE network holding N masked subne
 
 OMNet is an ensemble method whose members share one network. On the shared high-replay-ratio core
 (:class:`sb3_omnet.common.ensemble_sac.EnsembleSAC`, where the update step reads top to bottom) it is
-the ensemble configuration below, with ``N = n_subnets`` members that are masked views of one critic:
+the ensemble configuration below, with ``N = subnets`` members that are masked views of one critic:
 
 - critic step (every gradient step): train ONE random subnet i on
   ``y = r + gamma (1 - done) (min(Q'_{i1'}, Q'_{i2'})(s', a') - alpha log pi_{i''}(a'|s'))``,

@@ -1,5 +1,6 @@
 """OMNet's networks: ONE critic network and one actor network, each holding N masked subnetworks."""
 
+import warnings
 from typing import Any
 
 from gymnasium import spaces
@@ -12,20 +13,22 @@ from sb3_omnet.common.policies import EnsembleSACPolicy
 
 class OMNetSACPolicy(EnsembleSACPolicy):
     """
-    OMNet policy for SAC: one critic and one actor, each with ``n_subnets`` frozen Bernoulli(1 - sparsity)
+    OMNet policy for SAC: one critic and one actor, each with ``subnets`` frozen Bernoulli(1 - sparsity)
     masks over every Linear weight matrix (biases and LayerNorm parameters are shared by all subnets).
 
     :param observation_space: observation space (a ``Box``)
     :param action_space: action space (a ``Box``)
     :param lr_schedule: learning-rate schedule
-    :param n_subnets: number of subnets (int >= 2), or ``None`` for a fresh random mask at every forward
+    :param subnets: number of subnets (int >= 2), or ``None`` for a fresh random mask at every forward
         pass (the paper's "one is infinity" ablation)
     :param sparsity: probability that a weight is outside a subnet, ``0 <= sparsity < 1``
     :param subnet_actor: True: the actor is an OMNet too; False: a dense actor ("OMNet as value network only")
     :param layer_norm: layer normalisation in the hidden layers of actor and critic
     :param kwargs: the other arguments of :class:`~sb3_omnet.common.policies.EnsembleSACPolicy`: ``net_arch``
         (default ``[256, 256]``), ``activation_fn``, ``eval_subnets`` (what ``predict`` uses outside training
-        rollouts: ``"mean"``, ``"per_episode"`` or ``"current"``), ``optimizer_class``, ``optimizer_kwargs``, ...
+        rollouts: ``"mean"``, ``"per_episode"`` or ``"current"``), ``optimizer_class``, ``optimizer_kwargs``, ...;
+        ``n_subnets``, the former name of ``subnets``, is still read (models saved with it load) with a
+        ``DeprecationWarning``
     """
 
     def __init__(
@@ -33,27 +36,33 @@ class OMNetSACPolicy(EnsembleSACPolicy):
         observation_space: spaces.Space,
         action_space: spaces.Box,
         lr_schedule: Schedule,
-        n_subnets: int | None = 5,
+        subnets: int | None = 5,
         sparsity: float = 0.5,
         subnet_actor: bool = True,
         layer_norm: bool = True,
         **kwargs: Any,
     ) -> None:
-        check_subnet_config(n_subnets, sparsity)
+        if "n_subnets" in kwargs:
+            old = kwargs.pop("n_subnets")
+            if subnets not in (5, old):
+                raise ValueError(f"subnets={subnets!r} and n_subnets={old!r}: the same parameter twice, give subnets only")
+            subnets = old
+            warnings.warn("n_subnets is now called subnets: give subnets=...", DeprecationWarning, stacklevel=2)
+        check_subnet_config(subnets, sparsity)
         if not isinstance(subnet_actor, bool):
             raise ValueError(f"subnet_actor={subnet_actor!r} is not allowed: use True or False")
         n_critics = kwargs.pop("n_critics", 1)
         if n_critics != 1:
-            raise ValueError(f"n_critics={n_critics!r} is not allowed: OMNet has ONE critic network (use n_subnets)")
-        self.n_subnets, self.sparsity, self.subnet_actor = n_subnets, float(sparsity), subnet_actor
-        subnets = (n_subnets, float(sparsity))
+            raise ValueError(f"n_critics={n_critics!r} is not allowed: OMNet has ONE critic network (use subnets)")
+        self.subnets, self.sparsity, self.subnet_actor = subnets, float(sparsity), subnet_actor
+        subnet_spec = (subnets, float(sparsity))
         super().__init__(
             observation_space,
             action_space,
             lr_schedule,
             n_critics=1,
-            critic_subnets=subnets,
-            actor_subnets=subnets if subnet_actor else None,
+            critic_subnets=subnet_spec,
+            actor_subnets=subnet_spec if subnet_actor else None,
             layer_norm=layer_norm,
             **kwargs,
         )
@@ -62,7 +71,7 @@ class OMNetSACPolicy(EnsembleSACPolicy):
         data = super()._get_constructor_parameters()
         for key in ("n_critics", "critic_subnets", "actor_subnets", "actor_layer_norm", "dropout"):
             data.pop(key, None)
-        data.update(n_subnets=self.n_subnets, sparsity=self.sparsity, subnet_actor=self.subnet_actor)
+        data.update(subnets=self.subnets, sparsity=self.sparsity, subnet_actor=self.subnet_actor)
         return data
 
 

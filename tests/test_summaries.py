@@ -1,5 +1,6 @@
 """Runs rebuilt from what ``sb3-omnet plot`` writes, and single ``train --run-folder`` runs given to ``plot``."""
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -87,3 +88,20 @@ def test_a_committed_summary_keeps_both_value_bias_columns():
     np.testing.assert_array_equal(omnet.value_bias["timesteps"], [10000, 15000, 20000, 25000, 30000])
     np.testing.assert_allclose(omnet.value_bias["normalized_mean"], [0.14, 0.07, 0.05, -0.07, -0.21])
     np.testing.assert_allclose(omnet.value_bias["mean"], [19.72, 8.273, 6.07, -8.002, -29.41])
+
+
+def test_a_rebuilt_run_keeps_the_flops_ratio_of_a_summary_of_one_env(tmp_path):
+    """RESULTS section 8's Ant-v4 summary counted OMNet's and SAC-20's FLOPs from their models; rebuilt, the runs
+    keep the ratios, a plot of them writes the ratios again, and a summary over two envs (whose column is a mean over
+    envs) gives none back."""
+    ant, hopper = ROOT / "docs/results/mujoco_tasks/Ant-v4/summary.md", ROOT / "docs/results/hopper_decisive_30k/summary.md"
+    assert {(r.label, r.env, r.flops_vs_redq) for r in rebuild_runs(ant)} == {
+        ("omnet", "Ant-v4", 0.21),
+        ("sac20", "Ant-v4", 0.27),
+    }
+    main(["plot", str(ant), str(hopper), "-o", str(tmp_path / "both"), "--last-steps", "7500", "-max", "30000"])
+    both = json.loads((tmp_path / "both" / "summary.json").read_text())["flops_vs_redq"]
+    assert {r.label: r.flops_vs_redq for r in rebuild_runs(hopper)} == {"omnet": 0.21, "sac20": 0.27, "redq": 1.0}
+    assert both == pytest.approx({"omnet": 0.21, "sac20": 0.27, "redq": 1.0})  # the same ratios on both envs
+    assert "| omnet | 1534.8 / 1.00, 3 | 2118.2 / 1.00, 3 | 1.00 | 0.21 |" in (tmp_path / "both" / "summary.md").read_text()
+    assert all(run.flops_vs_redq is None for run in rebuild_runs(tmp_path / "both" / "summary.md"))

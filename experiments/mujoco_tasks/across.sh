@@ -3,8 +3,8 @@
 # read at 30K), Walker2d-v4 and Ant-v4 (section 8), every run rebuilt by sb3-omnet plot from its env's committed
 # per-seed tables (the run folders do not outlive a session), scored over the last 7.5K env steps; rliable's
 # stratified bootstrap over tasks x seeds, on the paper's scale and on the fixed one. REDQ ran on Hopper only, so it is
-# left out of the aggregates (section 5f compares it on Hopper). The FLOPs ratios are in each env's summary (a rebuilt
-# run has no model).
+# left out of the aggregates (section 5f compares it on Hopper). The FLOPs ratios are left to each env's summary
+# (--no-flops).
 #   bash experiments/mujoco_tasks/across.sh      (run from the repository)
 set -eu
 R=docs/results

@@ -107,18 +107,20 @@ def plot(argv: list[str]) -> None:
     flops: dict[str, float] = {}
     if not args.no_flops:  # each label's FLOPs per iteration relative to REDQ's on the same env, averaged over envs
         counted: dict[tuple[str, str], float] = {}
-        for key, group in groups.items():
-            # the first seed that kept a model: folders rebuilt from committed tables have none
+        ratios: dict[str, list[float]] = {}
+        for (label, env), group in groups.items():
+            # the first seed that kept a model; runs rebuilt from a committed summary have none, but keep its ratio
             saved = next(((run, model) for run in group if (model := _model_file(run)) is not None), None)
             if saved is not None:
-                counted[key] = flops_of_saved_model(saved[1], saved[0].algo)
+                counted[(label, env)] = flops_of_saved_model(saved[1], saved[0].algo)
+            elif group[0].flops_vs_redq is not None:
+                ratios.setdefault(label, []).append(group[0].flops_vs_redq)
         redq: dict[str, float] = {}  # REDQ as run here (its first label), else REDQ with the paper's settings
         for (label, env), value in counted.items():
             if groups[(label, env)][0].algo == "redq":
                 redq.setdefault(env, value)
-        for env in {env for _, env in groups} - set(redq):
+        for env in {env for _, env in counted} - set(redq):
             redq[env] = flops_of_preset("redq", env)
-        ratios: dict[str, list[float]] = {}
         for (label, env), value in counted.items():
             ratios.setdefault(label, []).append(value / redq[env])
         flops = {label: float(np.mean(values)) for label, values in ratios.items()}

@@ -15,7 +15,7 @@ from matplotlib.figure import Figure
 
 from sb3_omnet.analysis.runs import Run, common_curve, group_runs, load_value_bias, seed_scores
 from sb3_omnet.analysis.statistics import curve_interval
-from sb3_omnet.analysis.summaries import BIAS_TITLE
+from sb3_omnet.analysis.summaries import BIAS_TITLE, ENV_COLUMN, FLOPS_COLUMN
 
 Groups = dict[tuple[str, str], list[Run]]
 
@@ -204,9 +204,9 @@ def value_bias_markdown(curves: BiasCurves, raw: BiasCurves | None = None) -> st
 def scores_markdown(table: dict[str, dict], last_steps: int, flops_vs_redq: dict[str, float] | None = None) -> str:
     """:return: the normalized-score table (and FLOPs ratios) as markdown"""
     envs = sorted({env for entry in table.values() for env in entry["raw"]})
-    header = ["label", *[f"{env} (raw / normalized, seeds)" for env in envs], "normalized score"]
+    header = ["label", *[f"{env}{ENV_COLUMN}" for env in envs], "normalized score"]
     if flops_vs_redq:
-        header.append("FLOPs / REDQ")
+        header.append(FLOPS_COLUMN)
     lines = [f"Average evaluation return over the last {last_steps} env steps, mean over seeds; normalized by the best "
              "label on each env, then averaged over envs.", "", "| " + " | ".join(header) + " |",
              "|" + "---|" * len(header)]  # fmt: skip

@@ -41,6 +41,8 @@ class Run:
     :param returns: each evaluation's episode returns, shape (n_evals, n_episodes)
     :param value_bias: the arrays of its value-bias measurements, for a run that holds them in memory (one rebuilt
         from a summary); ``None``: its folder's ``value_bias.npz``, if any (:func:`load_value_bias`)
+    :param flops_vs_redq: its FLOPs per iteration relative to REDQ's on its env, for a run rebuilt from a summary of
+        one env that counted them (to 0.01); ``None``: counted from its saved model, if any
     """
 
     path: Path
@@ -51,6 +53,7 @@ class Run:
     timesteps: np.ndarray = field(repr=False)
     returns: np.ndarray = field(repr=False)
     value_bias: dict[str, np.ndarray] | None = field(default=None, repr=False)
+    flops_vs_redq: float | None = None
 
     @property
     def mean_returns(self) -> np.ndarray:

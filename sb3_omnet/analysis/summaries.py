@@ -2,7 +2,8 @@
 Runs rebuilt from the ``summary.md`` that ``sb3-omnet plot`` writes, for runs whose folders are gone: a results
 folder committed with its tables can be plotted again beside new runs, at equal env steps. The per-seed tables give
 each evaluation's mean return (to 0.1; every episode of a rebuilt evaluation holds that mean, so per-episode spread
-is lost) and, where the runs measured it, the normalized value bias (to 0.01) and Q - G itself (4 significant digits).
+is lost) and, where the runs measured it, the normalized value bias (to 0.01) and Q - G itself (4 significant digits);
+a summary of one env gives each label's FLOPs relative to REDQ (to 0.01) where it counted them.
 This module is the one reader of that format; :mod:`sb3_omnet.analysis.figures` writes it.
 """
 
@@ -20,6 +21,8 @@ BIAS_TITLE = "Normalized value bias"
 _ROW = re.compile(r"^\| (\S+) \| (\S+) \| (\d+) \| [^|]+ \| ([^|]+) \|(?: ([^|]+) \|)?$")
 
 Table = dict[tuple[str, str], dict[int, list[float]]]  # (label, env) -> env step -> the value of each seed
+FLOPS_COLUMN = "FLOPs / REDQ"
+ENV_COLUMN = " (raw / normalized, seeds)"
 
 
 def summary_tables(markdown: str) -> dict[str, Table]:
@@ -44,6 +47,28 @@ def summary_tables(markdown: str) -> dict[str, Table]:
     return found
 
 
+def flops_column(markdown: str) -> dict[tuple[str, str], float]:
+    """
+    :param markdown: a ``summary.md`` of ``sb3-omnet plot``
+    :return: (label, env) -> FLOPs relative to REDQ, from its normalized-score table when that table has one env
+        (with more, the column is an average over envs); empty when it has no such column
+    """
+    header: list[str] | None = None
+    found: dict[tuple[str, str], float] = {}
+    for line in markdown.splitlines():
+        cells = [cell.strip() for cell in line.strip().strip("|").split("|")]
+        if header is None:
+            envs = [cell for cell in cells[1:] if cell.endswith(ENV_COLUMN)]
+            if cells[0] == "label" and len(envs) == 1 and cells[-1] == FLOPS_COLUMN:
+                header, env = cells, envs[0].removesuffix(ENV_COLUMN)
+            continue
+        if not line.startswith("|"):
+            break
+        if len(cells) == len(header) and cells[-1] not in ("-", "---"):
+            found[(cells[0], env)] = float(cells[-1])
+    return found
+
+
 def _algo(label: str) -> str:
     """The algorithm a label names: itself, or the algorithm its name starts with (``omnet-subnets2``: ``omnet``)."""
     if label in sb3_omnet.ALGORITHMS:
@@ -61,7 +86,8 @@ def rebuild_runs(summary: str | Path) -> list[Run]:
     :raises ValueError: when the file holds no returns table
     """
     summary = Path(summary)
-    tables = summary_tables(summary.read_text())
+    markdown = summary.read_text()
+    tables, flops = summary_tables(markdown), flops_column(markdown)
     if not tables["returns"]:
         raise ValueError(f"{summary}: no per-seed returns table ('{RETURNS_TITLE}') to rebuild runs from")
     runs = []
@@ -78,5 +104,6 @@ def rebuild_runs(summary: str | Path) -> list[Run]:
                 if raw:
                     value_bias["mean"] = np.array([raw[step][seed] for step in bias_steps])
             returns = per_seed[:, seed : seed + 1]
-            runs.append(Run(summary, label, _algo(label), env, seed, steps, returns, value_bias=value_bias))
+            runs.append(Run(summary, label, _algo(label), env, seed, steps, returns, value_bias=value_bias,
+                            flops_vs_redq=flops.get((label, env))))  # fmt: skip
     return runs

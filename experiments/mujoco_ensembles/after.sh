@@ -5,7 +5,7 @@
 # (their folders are gone): EARLIER, by default that folder's own summary.md once a batch has written it, else the
 # summary of OMNet and SAC-20 on ENV (section 8; on Hopper-v4 section 5f's runs read at 30K, REDQ's two seeds included).
 # Each run's cost per 1000 env steps (sb3-omnet run-cost, evaluations included) is added to <ENV>/cost.md while its
-# folder exists: step 5's return-against-compute table reads it.
+# folder exists, for step 5's table of return against compute.
 #   bash experiments/mujoco_ensembles/after.sh RUNS ENV droq-s0 droq-s1 ...   (OUT: where to write)
 set -eu
 RUNS=$1; ENV=$2; shift 2

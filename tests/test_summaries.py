@@ -61,6 +61,22 @@ def test_plot_reads_run_folders_and_summaries_together(tmp_path):
     assert mixed == expected
 
 
+def test_plot_refuses_a_run_folder_that_its_summary_already_holds(tmp_path, capsys):
+    _runs_with_bias(tmp_path / "runs")
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "all"), *PLOT])
+    (tmp_path / "train").mkdir()
+    again = (tmp_path / "runs" / "sac20" / "sac20" / "Hopper-v4_2").rename(tmp_path / "train" / "sac20-s1")
+    with pytest.raises(SystemExit) as exit_info:
+        main(["plot", str(tmp_path / "all" / "summary.md"), str(again), "-o", str(tmp_path / "twice"), *PLOT])
+    assert exit_info.value.code == 2 and "already in" in capsys.readouterr().err
+    # a run of the same label whose returns differ is a new run
+    new = _run(tmp_path, "x", "sac20", "Hopper-v4", 3, [[1.0] * 3, [2.0] * 3, [3.0] * 3, [4.0] * 3])
+    new = new.rename(tmp_path / "train" / "sac20-s3")
+    main(["plot", str(tmp_path / "all" / "summary.md"), str(new), "-o", str(tmp_path / "more"), *PLOT])
+    runs_line = (tmp_path / "more" / "summary.md").read_text().split("\n", 1)[0]
+    assert "(10 runs)" in runs_line  # the summary's 9 and the new one
+
+
 def test_a_run_folder_is_labelled_by_its_name_without_the_seed(tmp_path):
     folder = _run(tmp_path, "x", "redq", "Ant-v4", 3, [[1.0], [2.0]])
     run = read_run_folder(folder.rename(tmp_path / "redq-utd5-s3"))

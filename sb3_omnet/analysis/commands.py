@@ -31,6 +31,7 @@ def _runs(folders: str | list[str], labels: list[str] | None, env: str | None = 
                 runs += [read_run_folder(folder)] if is_run_folder(folder) else find_runs(folder)
         except ValueError as error:
             raise CommandError(str(error)) from None
+    _reject_repeated_runs(runs)
     named = ", ".join(folders) if isinstance(folders, list) else folders
     if labels:
         unknown = sorted(set(labels) - {r.label for r in runs})
@@ -42,6 +43,26 @@ def _runs(folders: str | list[str], labels: list[str] | None, env: str | None = 
         if not runs:
             raise CommandError(f"{named}: no {env} runs")
     return sorted(runs, key=lambda r: (r.label, r.env, r.seed, str(r.path)))
+
+
+def _reject_repeated_runs(runs: list[Run]) -> None:
+    """
+    A run folder given beside a summary that already holds it would count twice. A summary keeps no seed, so a
+    repeat is recognised by its returns: same label and env, and every evaluation's mean within the table's
+    rounding (0.05) of one of the summary's seed columns.
+    """
+    rebuilt = [r for r in runs if r.path.is_file()]
+    for run in runs:
+        if run.path.is_file():
+            continue
+        for earlier in rebuilt:
+            if (earlier.label, earlier.env) != (run.label, run.env) or not np.array_equal(earlier.timesteps, run.timesteps):
+                continue
+            if np.allclose(earlier.mean_returns, run.mean_returns, rtol=0, atol=0.051):
+                raise CommandError(
+                    f"{run.path} is already in {earlier.path} ({run.label} on {run.env}, its seed column {earlier.seed}): "
+                    "give each run once"
+                )
 
 
 def shown(path: str | Path, out: Path) -> str:

@@ -106,6 +106,15 @@ def test_resample_redraws_masks():
     before = masks.masks.clone()
     masks.resample_()
     assert not th.equal(before, masks.masks)
+    # in place, the same draws as a fresh mask from the same RNG state: a run's masks do not depend on how they are
+    # drawn, so the infinite-subnet runs of RESULTS section 9 repeat whichever version of resample_ they ran with
+    th.manual_seed(7)
+    expected = SubnetMasks._draw((5, 32, 32), 0.3, device=None)
+    masks = SubnetMasks((32, 32), None, 0.3)
+    storage = masks.masks.data_ptr()
+    th.manual_seed(7)
+    masks.resample_()
+    assert th.equal(masks.masks, expected) and masks.masks.data_ptr() == storage
 
 
 @pytest.mark.parametrize("members", [[], [3], [1, 3], [0, 2, 4], [4, 0], [2, 1, 4], th.tensor([3, 1])])

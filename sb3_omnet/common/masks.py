@@ -113,8 +113,12 @@ class SubnetMasks(nn.Module):
 
     @th.no_grad()
     def resample_(self) -> None:
-        """Redraw every mask in place (used in the infinite-subnet case only)."""
-        self.masks.copy_(self._draw(tuple(self.masks.shape), self.sparsity, self.masks.device))
+        """
+        Redraw every mask in place (used in the infinite-subnet case only): the same draws from the same RNG as
+        :meth:`_draw`, without its two temporary tensors: cheaper on CPU, where this runs at every gradient step
+        and every action.
+        """
+        self.masks.uniform_().ge_(self.sparsity)
 
     def extra_repr(self) -> str:
         return f"subnets={self.subnets}, sparsity={self.sparsity}, shape={tuple(self.masks.shape[1:])}"

@@ -6,6 +6,9 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
+
+pytestmark = pytest.mark.slow  # 1-2 minutes each: a real sweep, then the figure commands
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
 

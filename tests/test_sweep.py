@@ -133,6 +133,7 @@ def test_local_sweep_is_idempotent_and_reports_a_failing_trial(tmp_path):
     assert "4 done, 0 running, 0 interrupted, 2 failed, 0 pending, 0 changed (of 6 trials)" in _status(folder)
 
 
+@pytest.mark.slow  # about 2 minutes: a sweep killed and run again (the CLI's own kill-and-resume test is in the default run)
 def test_a_killed_sweep_continues_its_trial_from_the_checkpoint(tmp_path):
     folder = tmp_path / "sweep"
     # checkpoints every 200 steps, the kill at the first: the 2200 steps left keep attempt 1 from ending before the kill

@@ -53,6 +53,7 @@ ABLATIONS: dict[str, tuple[str, str, dict[str, Any]]] = {
     "sinsac layer_norm=True": ("sb3_omnet", "sinsac", {"policy_kwargs": {"layer_norm": True}}),
     "omnet layer_norm=False": ("sb3_omnet", "omnet", {"policy_kwargs": {"layer_norm": False}}),
     "omnet masked_updates=False": ("sb3_omnet", "omnet", {"masked_updates": False}),
+    "omnet subnets=None": ("sb3_omnet", "omnet", {"policy_kwargs": {"subnets": None}}),  # a fresh mask every pass
 }
 
 

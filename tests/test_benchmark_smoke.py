@@ -155,12 +155,31 @@ def test_the_cpu_model_comes_from_cpuinfo_else_from_platform():
 
 def test_before_after_compares_a_commit_with_the_working_tree_in_one_process():
     result = subprocess.run(
-        [sys.executable, "-m", "benchmarks.before_after", "HEAD", "--algos", "omnet", "--env", "Pendulum-v1", "--rounds", "2"],
+        [sys.executable, "-m", "benchmarks.before_after", "HEAD", "--algos", "omnet", "--env", "Pendulum-v1", "--rounds", "2",
+         "--policy-kwargs", "{'subnets': None}"],
         cwd=ROOT, capture_output=True, text=True, timeout=600,
     )  # fmt: skip
     if result.returncode and "not a git repository" in result.stderr:
         pytest.skip("not a git checkout")
     assert result.returncode == 0, result.stderr
+    assert "the paper presets with policy_kwargs {'subnets': None}" in result.stdout.splitlines()[0]
     (row,) = [line for line in result.stdout.splitlines() if line.startswith("| omnet |")]
     before, after, ratio = (float(cell) for cell in row.split("|")[3:6])
     assert before > 0 and after > 0 and ratio == pytest.approx(after / before, abs=0.01)
+
+
+@pytest.mark.parametrize("value", ["[1, 2]", "{'subnets':", "dict(subnets=None)"])
+def test_before_after_names_a_policy_kwargs_that_is_not_a_dict(value, capsys):
+    from benchmarks.before_after import main
+
+    with pytest.raises(SystemExit) as error:
+        main(["HEAD", "--policy-kwargs", value])
+    assert error.value.code == 2 and f"--policy-kwargs {value!r}: not a Python dict literal" in capsys.readouterr().err
+
+
+def test_before_after_builds_each_side_with_the_asked_policy_kwargs():
+    import sb3_omnet
+    from benchmarks.before_after import build
+
+    model = build(sb3_omnet, "omnet", "Pendulum-v1", {"subnets": None})
+    assert model.policy.subnets is None and model.policy.sparsity == 0.5  # merged into the preset's, the rest kept

@@ -212,6 +212,29 @@ def test_plot_says_which_env_has_too_few_runs_for_the_statistics(tmp_path):
     assert summary.index("No rliable statistics") < summary.index("Evaluation returns:")
 
 
+def test_plot_leaves_out_a_label_with_one_run_and_keeps_the_statistics_of_the_others(tmp_path):
+    # a baseline's first seed on Walker2d landed, its second not yet: the labels with two runs everywhere keep theirs
+    for env in ("Hopper-v4", "Walker2d-v4"):
+        for seed in range(2):
+            _run(tmp_path / "runs", "omnet", "omnet", env, seed, [[0, 0], [100 + seed, 100 + seed]])
+            _run(tmp_path / "runs", "sac20", "sac20", env, seed, [[0, 0], [60 + seed, 60 + seed]])
+            if env == "Hopper-v4" or seed == 0:
+                _run(tmp_path / "runs", "redq", "redq", env, seed, [[0, 0], [200 + seed, 200 + seed]])
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), "--last-steps", "1000", "--no-flops"])
+    data = json.loads((tmp_path / "fig" / "summary.json").read_text())
+    for key in ("rliable", "rliable_fixed_scale"):
+        assert set(data[key]["aggregates"]) == {"omnet", "sac20"}
+        assert data[key]["left_out"] == "one run only of redq on Walker2d-v4, and a bootstrap over one run has nothing to say."
+    assert data["rliable"]["of"] == "omnet" and data["rliable"]["improvements"] == {"sac20": pytest.approx([1.0, 1.0, 1.0])}
+    summary = (tmp_path / "fig" / "summary.md").read_text()
+    assert "Left out of the rliable statistics on the paper's scale (1: the best label's average): one run only" in summary
+    assert "P(omnet > redq)" not in summary and (tmp_path / "fig" / "aggregate_metrics.png").stat().st_size > 0
+    # the label compared with the others can be the one left out: aggregates without probabilities
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "of"), "--last-steps", "1000", "--no-flops", "--of", "redq"])
+    data = json.loads((tmp_path / "of" / "summary.json").read_text())["rliable"]
+    assert data["of"] is None and data["improvements"] == {} and set(data["aggregates"]) == {"omnet", "sac20"}
+
+
 def test_the_fixed_scale_is_refused_where_an_env_has_no_reference_and_its_random_returns_are_measured():
     assert fixed_scale(["Hopper-v4", "Pendulum-v1"]) is None
     assert fixed_scale(["Ant-v4"]) == {"Ant-v4": (REFERENCES["Ant-v4"].random, 5369.0)}

@@ -22,6 +22,7 @@ for run in "$@"; do
   row=$(tail -n 1 <<< "$table")
   grep -qF "$row" "$OUT/cost.md" || echo "$row" >> "$OUT/cost.md"
 done
-# rliable's figures are written only where every label has two runs: drop an earlier batch's, which would be stale
+# rliable's figures are written only where two labels have two runs or more on every env: drop an earlier batch's,
+# which would be stale
 rm -f "$OUT"/{aggregate_metrics,performance_profiles}{,_fixed}.png "$OUT"/probability_of_improvement.png
 OUT=$OUT EARLIER=$EARLIER exec bash "$(dirname "$0")/../mujoco_tasks/after.sh" "$RUNS" "$ENV" "$@"

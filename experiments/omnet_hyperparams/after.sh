@@ -7,7 +7,8 @@
 #   bash experiments/omnet_hyperparams/after.sh RUNS omnet-subnets2-s1 omnet-subnets2-s2 ...   (OUT: where to write)
 set -eu
 RUNS=$1; shift
-# rliable's figures are written only where every label has two runs: drop an earlier batch's, which would be stale
+# rliable's figures are written only where two labels have two runs or more on every env: drop an earlier batch's,
+# which would be stale
 rm -f "${OUT:-docs/results/omnet_hyperparams}"/{aggregate_metrics,performance_profiles}{,_fixed}.png \
   "${OUT:-docs/results/omnet_hyperparams}"/probability_of_improvement.png
 OUT=${OUT:-docs/results/omnet_hyperparams} ALGO=omnet EARLIER=${EARLIER:-docs/results/omnet_hyperparams/summary.md} \

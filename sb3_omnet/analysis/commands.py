@@ -242,8 +242,9 @@ def _rliable_statistics(
     :param of: the label whose improvements are estimated (:func:`_compared_label`)
     :param improvements: whether to estimate the probabilities of improvement (a per-env increasing change of scale
         leaves them as they are, so one scale is enough)
-    :return: the statistics, or the sentence saying why there are none: the scale is not defined, fewer than two
-        labels cover every env, or a label has a single run on an env (its intervals would have zero width)
+    :return: the statistics, or the sentence saying why there are none: the scale is not defined, or fewer than two
+        labels cover every env with two runs or more on each (a label with a single run on an env is left out, and the
+        statistics say so: its intervals would have zero width)
     """
     from sb3_omnet.analysis import statistics
 
@@ -258,23 +259,33 @@ def _rliable_statistics(
         if isinstance(found, str) or not found["improvements"]:
             return why
         table = found["markdown"].rsplit("\n\n", 1)[1]  # the probabilities, not the aggregates of raw returns
-        return f"{why} The probabilities of improvement, from the raw returns (they depend only on their order):\n\n{table}"
+        left_out = f" Left out of them: {found['left_out']}" if found["left_out"] else ""
+        return (f"{why} The probabilities of improvement, from the raw returns (they depend only on their order):{left_out}"
+                f"\n\n{table}")  # fmt: skip
     matrices, envs = statistics.score_matrices(groups, last_steps, scale)
     if len(matrices) < 2:
         return f"{missing} fewer than two labels ran on every env ({', '.join(envs)})."
-    single = sorted(f"{label} on {env}" for (label, env), group in groups.items() if label in matrices and len(group) < 2)
-    if single:  # rliable takes as many runs of a label on each env as the env where it has the fewest
-        return f"{missing} one run only of {', '.join(single)}, and a bootstrap over one run has nothing to say."
+    single = sorted(key for key, group in groups.items() if key[0] in matrices and len(group) < 2)
+    # rliable takes as many runs of a label on each env as the env where it has the fewest
+    named = ", ".join(f"{label} on {env}" for label, env in single)
+    unsaid = f"one run only of {named}, and a bootstrap over one run has nothing to say."
+    for label in {label for label, _ in single}:
+        del matrices[label]
+    if len(matrices) < 2:
+        return f"{missing} {unsaid}"
     of = _compared_label(of, runs, matrices)
     taus = np.linspace(0.0, 1.25, 51)
     aggregates = statistics.aggregate_estimates(matrices)
     found = statistics.improvement_probabilities(matrices, of) if of is not None and improvements else {}
     profiles = statistics.performance_profiles(matrices, taus)
     markdown = statistics.statistics_markdown(aggregates, found, of, envs, {k: len(v) for k, v in matrices.items()}, name)
+    if single:
+        markdown = f"Left out of the rliable statistics on {name}: {unsaid}\n\n{markdown}"
     if not improvements:
         markdown += "\n\nThe probabilities of improvement are the same on every scale that is increasing per env."
     return {"aggregates": aggregates, "improvements": found, "of": of, "taus": taus.tolist(), "scale": name,
-            "profiles": {k: v.tolist() for k, v in profiles.items()}, "markdown": markdown}  # fmt: skip
+            "profiles": {k: v.tolist() for k, v in profiles.items()}, "left_out": unsaid if single else None,
+            "markdown": markdown}  # fmt: skip
 
 
 def _model_file(run: Run) -> Path | None:

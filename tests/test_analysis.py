@@ -140,9 +140,11 @@ def test_probabilities_of_improvement_come_from_raw_returns_where_no_scale_is_de
     for seed in range(3):  # negative returns: the paper's scale is undefined, Pendulum has no fixed one
         _run(tmp_path / "runs", "omnet", "omnet", "Pendulum-v1", seed, [[-900, -900], [-150 - seed, -150 - seed]])
         _run(tmp_path / "runs", "sac", "sac", "Pendulum-v1", seed, [[-900, -900], [-1300 + seed, -1300 + seed]])
+    _run(tmp_path / "runs", "redq", "redq", "Pendulum-v1", 0, [[-900, -900], [-140, -140]])  # one run: left out, and said
     main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), "--last-steps", "1000", "--no-flops", "--of", "sac"])
     text = (tmp_path / "fig" / "summary.md").read_text()
     assert "from the raw returns" in text and "| P(sac > omnet) | 0.000 [0.000, 0.000] |" in text
+    assert "Left out of them: one run only of redq on Pendulum-v1" in text and "P(sac > redq)" not in text
     assert "| label | IQM |" not in text  # no aggregates of raw returns across envs
 
 

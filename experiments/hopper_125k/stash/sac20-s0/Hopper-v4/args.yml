@@ -19,7 +19,7 @@
     - []
   - - hyperparams
     - callback:
-      - sb3_omnet.common.value_bias.ValueBiasCallback:
+      - sb3_omnet.analysis.value_bias.ValueBiasCallback:
           eval_freq: 5000
   - - log_folder
     - logs
@@ -68,7 +68,7 @@
   - - track
     - false
   - - trained_agent
-    - ''
+    - ../runs/p58/Hopper-v4/sac20-s0/rl_model_25000_steps.zip
   - - trial_id
     - null
   - - truncate_last_trajectory

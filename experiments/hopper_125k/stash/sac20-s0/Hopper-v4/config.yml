@@ -2,7 +2,7 @@
 - - - batch_size
     - 256
   - - callback
-    - - sb3_omnet.common.value_bias.ValueBiasCallback:
+    - - sb3_omnet.analysis.value_bias.ValueBiasCallback:
           eval_freq: 5000
   - - gradient_steps
     - 20

@@ -68,7 +68,7 @@
   - - track
     - false
   - - trained_agent
-    - ../runs/p58/Hopper-v4/sac20-s2/rl_model_70000_steps.zip
+    - ../runs/p58/Hopper-v4/sac20-s2/rl_model_75000_steps.zip
   - - trial_id
     - null
   - - truncate_last_trajectory

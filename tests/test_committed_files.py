@@ -14,8 +14,8 @@ TEXT = {".md", ".json", ".txt", ".sh", ".yml", ".csv"}
 
 def _shipped() -> list[Path]:
     folders = ("docs", "benchmarks/results", "experiments")
-    # a stash (experiments/hopper_125k/stash.sh) is a run folder's files as rl_zoo3 wrote them, for resuming: not for readers
-    return [p for folder in folders for p in sorted((ROOT / folder).rglob("*")) if p.suffix in TEXT and "stash" not in p.parts]
+    # a stash (experiments/*/stash/) included: a run folder's files as rl_zoo3 wrote them, its paths made relative
+    return [p for folder in folders for p in sorted((ROOT / folder).rglob("*")) if p.suffix in TEXT]
 
 
 def test_the_pattern_finds_machine_paths_and_nothing_else():

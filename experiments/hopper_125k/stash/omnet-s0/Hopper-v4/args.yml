@@ -2,7 +2,7 @@
 - - - algo
     - omnet
   - - conf_file
-    - /work/main/sb3_omnet/hyperparams/omnet.yml
+    - sb3_omnet/hyperparams/omnet.yml
   - - device
     - auto
   - - env

@@ -2,7 +2,7 @@
 - - - algo
     - sac
   - - conf_file
-    - /work/main/sb3_omnet/hyperparams/sac.yml
+    - sb3_omnet/hyperparams/sac.yml
   - - device
     - auto
   - - env

@@ -2,7 +2,7 @@
 - - - algo
     - sac20
   - - conf_file
-    - /work/main/sb3_omnet/hyperparams/sac20.yml
+    - sb3_omnet/hyperparams/sac20.yml
   - - device
     - auto
   - - env

@@ -17,6 +17,7 @@ from rl_zoo3.callbacks import ParallelTrainCallback as ZooParallelTrainCallback
 from rl_zoo3.exp_manager import ExperimentManager
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import CheckpointCallback, EvalCallback
+from stable_baselines3.common.save_util import load_from_zip_file
 from stable_baselines3.common.vec_env import VecEnv
 
 from sb3_omnet import ALGORITHMS
@@ -25,6 +26,7 @@ from sb3_omnet.common.checkpoints import AtomicCheckpointCallback, replay_buffer
 from sb3_omnet.common.parallel_train import ParallelTrainCallback
 from sb3_omnet.common.tensorboard import TensorBoardLayoutCallback
 from sb3_omnet.core.ensemble_sac import EnsembleSAC
+from sb3_omnet.core.resume import apply_after, check_policy_kwargs, plan_load
 from sb3_omnet.presets import ZOO_KEYS
 
 #: the net_arch names the samplers draw from (rl_zoo3's converter maps them to layer sizes)
@@ -173,7 +175,24 @@ class OMNetExperimentManager(ExperimentManager):
             self.eval_env_kwargs = eval_kwargs
 
     def _load_pretrained_agent(self, hyperparams: dict[str, Any], env: VecEnv) -> BaseAlgorithm:
+        # every changed hyperparameter takes effect or is refused in one line (sb3_omnet.core.resume): rl_zoo3 itself
+        # drops policy_kwargs without a word, and SB3's load sets any other key as an attribute
+        algorithm = zoo_utils.ALGOS[self.algo]
+        data, _, _ = load_from_zip_file(self.trained_agent, device="cpu")
+        assert data is not None
+        check_policy_kwargs(algorithm, data.get("policy_kwargs"), hyperparams.get("policy_kwargs"))
+        after: dict[str, Any] = {}
+        changes: dict[str, tuple[Any, Any]] = {}
+        if not issubclass(algorithm, EnsembleSAC):  # this package's algorithms sort their changes in load
+            rest = {k: v for k, v in hyperparams.items() if k not in ("policy", "policy_kwargs")}
+            for_sb3, after, changes = plan_load(algorithm, data, rest)
+            hyperparams = {"policy": hyperparams["policy"], **for_sb3}
         model = super()._load_pretrained_agent(hyperparams, env)
+        apply_after(model, after)
+        changes = getattr(model, "loaded_changes", None) or changes
+        if changes:
+            listed = ", ".join(f"{key} {saved!r} -> {given!r}" for key, (saved, given) in changes.items())
+            print(f"Resuming with changed hyperparameters: {listed}")
         buffer = replay_buffer_of(self.trained_agent)
         if buffer is None:
             print(f"Warning: no replay buffer beside {self.trained_agent}: resuming with an empty buffer")

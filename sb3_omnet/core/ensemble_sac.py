@@ -15,6 +15,7 @@ ONE network) and in three rules applied to it at every gradient step:
 The whole update step reads top to bottom in :meth:`EnsembleSAC.train`.
 """
 
+import inspect
 import io
 import itertools
 import pathlib
@@ -36,6 +37,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.save_util import load_from_zip_file
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, PyTorchObs, Schedule
 from stable_baselines3.common.utils import get_parameters_by_name
 from stable_baselines3.common.vec_env import VecCheckNan
@@ -69,6 +71,7 @@ from sb3_omnet.core.profiling import (
     TD_TARGET,
     phase,
 )
+from sb3_omnet.core.resume import apply_after, plan_load
 
 ActorQReduction = Literal["mean", "min"]
 #: attributes of models saved by sb3-omnet 0.1.0 before the vocabulary of docs/core.md, and their names now
@@ -261,6 +264,8 @@ class EnsembleSAC(SAC):
     resets_networks: ClassVar[bool] = False
     #: the names under which a subclass's constructor takes the core's arguments (OMNet: ``n_target_subnets``), for errors
     argument_names: ClassVar[dict[str, str]] = {}
+    #: the core's arguments a subclass fixes (OMNet's ``actor_q_reduction``): refused by its constructor and by ``load``
+    fixed_arguments: ClassVar[tuple[str, ...]] = ()
     policy: EnsembleSACPolicy
     actor: EnsembleActor  # type: ignore[assignment]
     critic: EnsembleCritic  # type: ignore[assignment]
@@ -357,6 +362,7 @@ class EnsembleSAC(SAC):
         self.on_nonfinite = on_nonfinite
         self.check_env_nan = check_env_nan
         self._resume_state: dict[str, Any] | None = None  # set by checkpoints, read by resume_episodes
+        self.loaded_changes: dict[str, tuple[Any, Any]] = {}  # hyperparameters changed by load: {name: (saved, given)}
         if check_env_nan and self.env is not None:
             self.env = VecCheckNan(self.env, raise_exception=True)
         if _init_setup_model:
@@ -407,14 +413,30 @@ class EnsembleSAC(SAC):
         force_reset: bool = True,
         **kwargs: Any,
     ) -> "EnsembleSAC":
-        """SB3's ``load``, with a :class:`~sb3_omnet.common.checkpoints.CheckpointError` naming the file and the
-        problem for a truncated, corrupt or foreign file, instead of a zip or pickle traceback."""
+        """
+        SB3's ``load``, with a :class:`~sb3_omnet.common.checkpoints.CheckpointError` naming the file and the
+        problem for a truncated, corrupt or foreign file, instead of a zip or pickle traceback. Each keyword argument
+        that changes a saved hyperparameter takes effect in the loaded model or raises a ``ValueError`` naming it and
+        why it cannot (:mod:`sb3_omnet.core.resume`); ``model.loaded_changes`` lists the changes taken.
+        """
         if isinstance(path, (str, pathlib.Path)):
             check_model_file(path, required_keys=("policy_delay",))
         try:
-            return super().load(path, env, device, custom_objects, print_system_info, force_reset, **kwargs)
+            if isinstance(path, io.BufferedIOBase):  # read twice: the saved attributes, then the model
+                path = io.BytesIO(path.read())
+            data, _, _ = load_from_zip_file(path, device="cpu", custom_objects=custom_objects)
+            if isinstance(path, io.BytesIO):
+                path.seek(0)
+            assert data is not None
+            for_sb3, after, changes = plan_load(cls, data, kwargs)
+            defaults = {p.name: p.default for p in inspect.signature(EnsembleSAC.__init__).parameters.values()}
+            check_algorithm_args({**defaults, **{key: given for key, (_, given) in changes.items()}})  # the changes only
+            model = super().load(path, env, device, custom_objects, print_system_info, force_reset, **for_sb3)
         except (zipfile.BadZipFile, EOFError, pickle.UnpicklingError, RuntimeError, KeyError) as error:
             raise CheckpointError(f"{path}: cannot be loaded ({type(error).__name__}: {error})") from error
+        apply_after(model, after)
+        model.loaded_changes = changes
+        return model
 
     def load_replay_buffer(self, path: str | pathlib.Path | io.BufferedIOBase, truncate_last_traj: bool = True) -> None:
         """SB3's ``load_replay_buffer``, with a :class:`~sb3_omnet.common.checkpoints.CheckpointError` for a bad file."""
@@ -447,7 +469,7 @@ class EnsembleSAC(SAC):
 
     def _excluded_save_params(self) -> list[str]:
         return [*super()._excluded_save_params(), "_target_params", "_critic_params", "_batch_norm_stats",
-                "_batch_norm_stats_target"]  # fmt: skip
+                "_batch_norm_stats_target", "loaded_changes"]  # fmt: skip
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         state_dicts, variables = super()._get_torch_save_params()

@@ -61,6 +61,7 @@ class OMNetSAC(EnsembleSAC):
         "n_target_members": "n_target_subnets",
         "n_updated_members": "n_updated_subnets",
     }
+    fixed_arguments = ("n_updated_members", "n_target_members", "actor_q_reduction")
 
     def __init__(
         self,
@@ -71,7 +72,7 @@ class OMNetSAC(EnsembleSAC):
         masked_updates: bool = True,
         **kwargs: Any,
     ) -> None:
-        for fixed in ("n_updated_members", "n_target_members", "actor_q_reduction"):
+        for fixed in self.fixed_arguments:
             if fixed in kwargs:
                 raise ValueError(f"{fixed} is fixed by OMNet; use n_target_subnets or n_updated_subnets")
         for name, value, paper in (("n_target_subnets", n_target_subnets, 2), ("n_updated_subnets", n_updated_subnets, 1)):

@@ -29,6 +29,9 @@ LAYOUT: dict[str, dict[str, list]] = {
         "saturated fraction of actions": ["Multiline", [r"train/saturated_actions"]],
         "action-gradient of the Q the actor maximises": ["Multiline", [r"train/q_grad_norm"]],
         "agreement of the members' action-gradients": ["Multiline", [r"train/q_grad_ratio", r"train/q_grad_cosine"]],
+        "Q spread over random actions (the critic's action-sensitivity)": ["Multiline", [r"train/q_action_spread"]],
+        "spread of the actor subnets' actions": ["Multiline", [r"train/actor_subnet_spread"]],
+        "dead units per hidden layer": ["Multiline", [r"train/(critic|actor)_dead_units_\d+"]],
     },
     "Subnets": {
         "critic subnet (or member) updates": ["Multiline", [r"(subnets|members)/critic_updates_\d+"]],

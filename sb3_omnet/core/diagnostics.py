@@ -7,12 +7,17 @@ Both functions take tensors the actor update already has and return 0-dim tensor
 computes the same numbers afterwards from a run's checkpoints.
 """
 
+import contextlib
+from collections.abc import Iterator
+
 import torch as th
 from stable_baselines3.common.distributions import SquashedDiagGaussianDistribution, StateDependentNoiseDistribution
 from stable_baselines3.common.type_aliases import PyTorchObs
 from torch.nn import functional as F
 
-from sb3_omnet.core.policies import EnsembleCritic
+from sb3_omnet.common.observations import map_observations
+from sb3_omnet.core.layers import EnsembleMLP
+from sb3_omnet.core.policies import EnsembleActor, EnsembleCritic
 
 #: ``|tanh(mu)|`` above this counts as a saturated action dimension
 SATURATION = 0.99
@@ -76,4 +81,85 @@ def action_gradient_stats(
         cosines = unit @ unit.transpose(1, 2)  # (B, K, K)
         off_diagonal = cosines.sum(dim=(1, 2)) - cosines.diagonal(dim1=1, dim2=2).sum(dim=1)
         stats["q_grad_cosine"] = (off_diagonal / (n * (n - 1))).mean()
+    return stats
+
+
+#: states and random actions per state of :func:`q_action_spread`; states of the other readouts (the minibatch's first)
+SPREAD_STATES, SPREAD_ACTIONS, READOUT_STATES = 32, 8, 64
+
+
+def _eval_mode(net: th.nn.Module) -> contextlib.AbstractContextManager[None]:
+    """Dropout off while measuring: a readout draws nothing from torch's generator, so training stays as it was."""
+
+    @contextlib.contextmanager
+    def switched() -> Iterator[None]:
+        was = net.training
+        net.train(False)
+        try:
+            yield
+        finally:
+            net.train(was)
+
+    return switched()
+
+
+def q_action_spread(critic: EnsembleCritic, obs: PyTorchObs, reduction: str = "mean") -> dict[str, th.Tensor]:
+    """
+    How much the critic's value depends on the action: at the first :data:`SPREAD_STATES` states of ``obs``, the Q the
+    actor maximises (the members reduced by ``reduction``) at :data:`SPREAD_ACTIONS` uniform random actions in the
+    squashed action box, its std over the actions, averaged over the states (in return units). The actions come from
+    a generator of their own, seeded the same at every call, so the readout is comparable through a run and draws
+    nothing from torch's generator.
+
+    :return: ``q_action_spread``
+    """
+    first = map_observations(lambda x: x[:SPREAD_STATES], obs)
+    n_states = next(iter(first.values())).shape[0] if isinstance(first, dict) else first.shape[0]
+    action_dim = critic.action_space.shape[0]  # type: ignore[index]
+    device = critic.device
+    generator = th.Generator(device=device).manual_seed(0)
+    actions = th.rand(n_states * SPREAD_ACTIONS, action_dim, generator=generator, device=device) * 2 - 1
+    repeated = map_observations(lambda x: x.repeat_interleave(SPREAD_ACTIONS, dim=0), first)
+    with th.no_grad(), _eval_mode(critic):
+        q = critic.all_q_values(repeated, actions)  # (K, S * n, 1)
+    reduced = q.mean(dim=0) if reduction == "mean" else q.min(dim=0).values
+    return {"q_action_spread": reduced.view(n_states, SPREAD_ACTIONS).std(dim=1).mean()}
+
+
+def dead_units(net: EnsembleMLP, x: th.Tensor, prefix: str) -> dict[str, th.Tensor]:
+    """
+    The fraction of each hidden layer's units that output 0 for every input of the batch (dead ReLUs), per member,
+    averaged over the members.
+
+    :param net: the actor's or the critic's MLP
+    :param x: the MLP's inputs ``(B, in)``
+    :param prefix: ``"critic"`` or ``"actor"``
+    :return: ``<prefix>_dead_units_<layer>`` for each hidden layer, from 0
+    """
+    with th.no_grad(), _eval_mode(net):
+        layers = net.hidden_activations(x)
+    return {f"{prefix}_dead_units_{depth}": (h <= 0).all(dim=1).float().mean() for depth, h in enumerate(layers)}
+
+
+def readouts(
+    critic: EnsembleCritic, actor: EnsembleActor, obs: PyTorchObs, actions: th.Tensor, reduction: str
+) -> dict[str, th.Tensor]:
+    """
+    What tells a policy that has stalled in a passive gait (issue 71, docs/stall.md): :func:`q_action_spread`, the
+    spread of the actor subnets' deterministic actions (``actor_subnet_spread``, the std over subnets of
+    ``tanh(mu)``, averaged over states and action dimensions; with subnets only), and :func:`dead_units` of critic
+    and actor at ``(obs, actions)``, on the first :data:`READOUT_STATES` of the minibatch. Nothing here takes
+    gradients or draws from torch's generator.
+    """
+    stats = q_action_spread(critic, obs, reduction)
+    obs = map_observations(lambda x: x[:READOUT_STATES], obs)
+    actions = actions[:READOUT_STATES].detach()
+    with th.no_grad(), _eval_mode(actor):
+        critic_features = critic.extract_features(obs, critic.features_extractor)
+        actor_features = actor.extract_features(obs, actor.features_extractor)
+        if actor.has_subnets:
+            mean, _, _ = actor.dist_params(obs, None)  # (K, B, A): every subnet
+            stats["actor_subnet_spread"] = th.tanh(mean).std(dim=0).mean()
+    stats.update(dead_units(critic.q_net, th.cat([critic_features, actions], dim=1), "critic"))
+    stats.update(dead_units(actor.mlp, actor_features, "actor"))
     return stats

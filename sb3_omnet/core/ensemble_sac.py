@@ -48,7 +48,7 @@ from sb3_omnet.common.rng import restart_episodes, restore_rng_states
 from sb3_omnet.common.tensorboard import TensorBoardLayoutCallback
 from sb3_omnet.common.validation import check, check_int, is_int
 from sb3_omnet.core.callbacks import callback_list
-from sb3_omnet.core.diagnostics import action_gradient_stats, policy_stats
+from sb3_omnet.core.diagnostics import action_gradient_stats, policy_stats, readouts
 from sb3_omnet.core.optim import fused_polyak_update, subnet_step
 from sb3_omnet.core.policies import (
     EnsembleActor,
@@ -701,7 +701,8 @@ class EnsembleSAC(SAC):
         critic's parameters detached (no gradient into the critic), its backward, the entropy coefficient's step, then
         the actor's optimizer step. Adds the update's statistics to ``record``: the losses,
         the std of Q across members, the policy's statistics (:func:`~sb3_omnet.core.diagnostics.policy_stats`)
-        and, every ``diagnostics_interval`` actor updates, the members' action-gradient statistics.
+        and, every ``diagnostics_interval`` actor updates, the members' action-gradient statistics and the stall
+        readouts (:func:`~sb3_omnet.core.diagnostics.readouts`).
 
         :param step: the gradient step within this ``train`` call (decides whether the diagnostics are due)
         """
@@ -727,6 +728,7 @@ class EnsembleSAC(SAC):
             actor_update_index = (self._n_updates + step + 1) // self.policy_delay - 1
             if self.diagnostics_interval and actor_update_index % self.diagnostics_interval == 0:
                 stats.update(action_gradient_stats(self.critic, obs, actions_pi, self.actor_q_reduction))
+                stats.update(readouts(self.critic, self.actor, obs, actions_pi, self.actor_q_reduction))
         with phase(ACTOR_STEP):
             self._optimizer_step(self.actor.optimizer, self.actor.mlp, subnet)
         record.actor_steps.append(step)

@@ -276,6 +276,19 @@ class EnsembleMLP(nn.Module):
         """
         return self.forward_with_latent(x, members, detach)[0]
 
+    def hidden_activations(self, x: th.Tensor, members: Members = None) -> list[th.Tensor]:
+        """:return: each hidden layer's output after its activation, ``(K, B, width)``, as :meth:`forward` computes them"""
+        outputs = []
+        for depth, linear in enumerate(cast("list[MemberLinear]", self.linears[:-1])):
+            x = linear.transform(x, members)
+            if self.dropout > 0.0:
+                x = F.dropout(x, self.dropout, self.training)
+            if self.norms is not None:
+                x = self.norms[depth](x, members)
+            x = self.activation(x)
+            outputs.append(x.unsqueeze(0) if x.dim() == 2 else x)
+        return outputs
+
     def forward_with_latent(self, x: th.Tensor, members: Members = None, detach: bool = False) -> tuple[th.Tensor, th.Tensor]:
         """
         :meth:`forward`, and the input of the output layer (the last hidden layer's activations: gSDE's latent features).

@@ -83,6 +83,40 @@ def _write(out: Path, name: str, markdown: str, data: dict[str, Any]) -> None:
     (out / f"{name}.json").write_text(json.dumps(data, indent=1, default=float) + "\n")
 
 
+def _per_run_scores(groups: dict, curves: dict, last_steps: int, out: Path) -> tuple[str, list[dict[str, Any]]]:
+    """
+    Each run's window score (its mean evaluation return over the last ``last_steps`` env steps, as the verdicts score
+    it) and its mean |normalized value bias| over the checkpoints kept, unrounded in the data and to 4 significant
+    digits in the table, so that a sentence quoting them needs no average of rounded cells.
+
+    :param curves: :func:`sb3_omnet.analysis.figures.value_bias_curves` of the same runs
+    :return: the markdown table and its rows
+    """
+    from sb3_omnet.analysis.runs import load_value_bias, seed_scores
+
+    rows: list[dict[str, Any]] = []
+    for (label, env), group in sorted(groups.items()):
+        scores = seed_scores(group, last_steps)
+        measured = [run for run in group if load_value_bias(run) is not None]
+        bias = {}
+        if (label, env) in curves and len(measured) == len(curves[(label, env)][1]):
+            bias = {id(run): float(np.nanmean(np.abs(row))) for run, row in zip(measured, curves[(label, env)][1])}
+        for run, score in zip(group, scores):
+            rows.append({"label": label, "env": env, "run": shown(run.path, out), "seed": run.seed,
+                         "score": float(score), "mean_abs_bias": bias.get(id(run))})  # fmt: skip
+    lines = [
+        f"Per run: the window score (mean evaluation return over the last {last_steps} env steps, as the verdicts score "
+        "it) and the mean |normalized value bias| over the value-bias checkpoints kept:",
+        "",
+        "| label | env | seed | run | window score | mean \\|bias\\| |",
+        "|---|---|---|---|---|---|",
+    ]
+    for row in rows:
+        cell = "" if row["mean_abs_bias"] is None else f"{row['mean_abs_bias']:.4g}"
+        lines.append(f"| {row['label']} | {row['env']} | {row['seed']} | {row['run']} | {row['score']:.6g} | {cell} |")
+    return "\n".join(lines), rows
+
+
 def plot(argv: list[str]) -> None:
     """``sb3-omnet plot RUNS -o OUT``: learning curves, normalized scores, FLOPs scatter, value bias."""
     from sb3_omnet.analysis import figures, reference
@@ -204,13 +238,14 @@ def plot(argv: list[str]) -> None:
     raw_bias = figures.value_bias_curves(runs, args.max_timesteps, key="mean", min_timesteps=args.bias_from)
     bias = figures.value_bias_markdown(bias_curves, raw_bias)
     bias_improvements = _value_bias_statistics(bias_curves, runs, args.of, args.verdicts, args.bias_from)
-    markdown = "\n\n".join(sections + [part for part in (bias, bias_improvements.pop("markdown", "")) if part])
+    per_run, per_run_rows = _per_run_scores(groups, bias_curves, args.last_steps, out)
+    markdown = "\n\n".join(sections + [part for part in (bias, bias_improvements.pop("markdown", ""), per_run) if part])
     if curves is None:
         markdown += "\n\nThe normalized score is not defined here (a best average return <= 0): no normalized-score curves."
     data = {"normalized_scores": table, "flops_vs_redq": flops, "rliable": None if isinstance(stats, str) else stats,
             "rliable_fixed_scale": None if isinstance(fixed, str) else fixed,
             "value_bias_improvements": bias_improvements or None, "published": against_published or None,
-            "runs": [shown(r.path, out) for r in runs]}  # fmt: skip
+            "runs": [shown(r.path, out) for r in runs], "per_run": per_run_rows}  # fmt: skip
     _write(out, "summary", markdown, data)
     print(markdown)
     print(f"wrote {', '.join(str(p) for p in written)} and {out / 'summary.md'}, {out / 'summary.json'}")

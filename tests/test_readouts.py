@@ -28,7 +28,7 @@ def test_a_critic_that_ignores_the_action_has_no_spread_over_actions():
     assert q_action_spread(model.critic, obs)["q_action_spread"] == 0.0
 
 
-def test_the_spread_over_actions_is_the_std_of_the_mean_q_over_random_actions():
+def test_the_spread_over_actions_is_the_median_over_states_of_the_std_of_the_mean_q_over_random_actions():
     model = SAC20("MlpPolicy", "Pendulum-v1", policy_kwargs=dict(net_arch=[32]), seed=0)
     obs = observations(model)
     generator = th.Generator().manual_seed(0)
@@ -40,7 +40,7 @@ def test_the_spread_over_actions_is_the_std_of_the_mean_q_over_random_actions():
             q = model.critic.all_q_values(obs[state].expand(SPREAD_ACTIONS, -1), actions[rows]).mean(dim=0)[:, 0]
         expected.append(q.std())
     measured = q_action_spread(model.critic, obs)["q_action_spread"]
-    assert measured == pytest.approx(th.stack(expected).mean().item(), rel=1e-5)
+    assert measured == pytest.approx(th.stack(expected).median().item(), rel=1e-5)
 
 
 def test_dead_units_count_the_units_silent_on_every_input():

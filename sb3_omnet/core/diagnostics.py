@@ -85,7 +85,7 @@ def action_gradient_stats(
 
 
 #: states and random actions per state of :func:`q_action_spread`; states of the other readouts (the minibatch's first)
-SPREAD_STATES, SPREAD_ACTIONS, READOUT_STATES = 32, 8, 64
+SPREAD_STATES, SPREAD_ACTIONS, READOUT_STATES = 64, 8, 64
 
 
 def _eval_mode(net: th.nn.Module) -> contextlib.AbstractContextManager[None]:
@@ -107,9 +107,10 @@ def q_action_spread(critic: EnsembleCritic, obs: PyTorchObs, reduction: str = "m
     """
     How much the critic's value depends on the action: at the first :data:`SPREAD_STATES` states of ``obs``, the Q the
     actor maximises (the members reduced by ``reduction``) at :data:`SPREAD_ACTIONS` uniform random actions in the
-    squashed action box, its std over the actions, averaged over the states (in return units). The actions come from
-    a generator of their own, seeded the same at every call, so the readout is comparable through a run and draws
-    nothing from torch's generator.
+    squashed action box, its std over the actions, and the median of that over the states (in return units: a few
+    states near a fall, where any action changes Q a lot, would carry a mean). The actions come from a generator of
+    their own, seeded the same at every call, so the readout is comparable through a run and draws nothing from torch's
+    generator.
 
     :return: ``q_action_spread``
     """
@@ -123,7 +124,7 @@ def q_action_spread(critic: EnsembleCritic, obs: PyTorchObs, reduction: str = "m
     with th.no_grad(), _eval_mode(critic):
         q = critic.all_q_values(repeated, actions)  # (K, S * n, 1)
     reduced = q.mean(dim=0) if reduction == "mean" else q.min(dim=0).values
-    return {"q_action_spread": reduced.view(n_states, SPREAD_ACTIONS).std(dim=1).mean()}
+    return {"q_action_spread": reduced.view(n_states, SPREAD_ACTIONS).std(dim=1).median()}
 
 
 def dead_units(net: EnsembleMLP, x: th.Tensor, prefix: str) -> dict[str, th.Tensor]:

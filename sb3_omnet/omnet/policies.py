@@ -3,10 +3,12 @@
 import warnings
 from typing import Any
 
+import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.torch_layers import CombinedExtractor, NatureCNN
 from stable_baselines3.common.type_aliases import Schedule
 
+from sb3_omnet.core.layers import MaskedLinear
 from sb3_omnet.core.masks import check_subnet_config
 from sb3_omnet.core.policies import EnsembleSACPolicy
 
@@ -23,7 +25,11 @@ class OMNetSACPolicy(EnsembleSACPolicy):
         pass (the paper's "one is infinity" ablation)
     :param sparsity: probability that a weight is outside a subnet, ``0 <= sparsity < 1``
     :param subnet_actor: True: the actor is an OMNet too; False: a dense actor ("OMNet as value network only")
-    :param layer_norm: layer normalisation in the hidden layers of actor and critic
+    :param layer_norm: layer normalisation in the hidden layers of actor and critic (``actor_layer_norm``, one of the
+        kwargs, sets the actor's apart: ``layer_norm=True, actor_layer_norm=False`` puts it in the critic only)
+    :param mask_critic_actions: True (the paper's): the masks cover every weight of the critic's first layer, those
+        of the action inputs included; False: every critic subnet sees the actions through all of their weights (an
+        ablation, issue 71; not with ``subnets=None``, whose masks are redrawn at every pass)
     :param kwargs: the other arguments of :class:`~sb3_omnet.core.policies.EnsembleSACPolicy`: ``net_arch``
         (default ``[256, 256]``), ``activation_fn``, ``eval_subnets`` (what ``predict`` uses outside training
         rollouts: ``"mean"``, ``"per_episode"`` or ``"current"``), ``optimizer_class``, ``optimizer_kwargs``, ...;
@@ -40,6 +46,7 @@ class OMNetSACPolicy(EnsembleSACPolicy):
         sparsity: float = 0.5,
         subnet_actor: bool = True,
         layer_norm: bool = True,
+        mask_critic_actions: bool = True,
         **kwargs: Any,
     ) -> None:
         if "n_subnets" in kwargs:
@@ -51,6 +58,11 @@ class OMNetSACPolicy(EnsembleSACPolicy):
         check_subnet_config(subnets, sparsity)
         if not isinstance(subnet_actor, bool):
             raise ValueError(f"subnet_actor={subnet_actor!r} is not allowed: use True or False")
+        if not isinstance(mask_critic_actions, bool) or (subnets is None and not mask_critic_actions):
+            raise ValueError(
+                f"mask_critic_actions={mask_critic_actions!r} is not allowed: use True or False (False needs fixed subnets)"
+            )
+        self.mask_critic_actions = mask_critic_actions
         n_critics = kwargs.pop("n_critics", 1)
         if n_critics != 1:
             raise ValueError(f"n_critics={n_critics!r} is not allowed: OMNet has ONE critic network (use subnets)")
@@ -67,11 +79,22 @@ class OMNetSACPolicy(EnsembleSACPolicy):
             **kwargs,
         )
 
+    def _build(self, lr_schedule: Schedule) -> None:
+        super()._build(lr_schedule)
+        if not self.mask_critic_actions:  # the target critic holds the same masks (one tensor)
+            first = self.critic.q_net.linears[0]
+            assert isinstance(first, MaskedLinear)
+            with th.no_grad():
+                first.subnet_masks.masks[:, self.critic.features_dim :] = 1.0
+
     def _get_constructor_parameters(self) -> dict[str, Any]:
         data = super()._get_constructor_parameters()
-        for key in ("n_critics", "critic_subnets", "actor_subnets", "actor_layer_norm", "dropout"):
+        for key in ("n_critics", "critic_subnets", "actor_subnets", "dropout"):
             data.pop(key, None)
-        data.update(subnets=self.subnets, sparsity=self.sparsity, subnet_actor=self.subnet_actor)
+        if data.get("actor_layer_norm") is None:
+            data.pop("actor_layer_norm", None)
+        data.update(subnets=self.subnets, sparsity=self.sparsity, subnet_actor=self.subnet_actor,
+                    mask_critic_actions=self.mask_critic_actions)  # fmt: skip
         return data
 
 

@@ -15,6 +15,7 @@ from pathlib import Path
 import gymnasium as gym
 import torch as th
 from stable_baselines3.common.evaluation import evaluate_policy
+from stable_baselines3.common.monitor import Monitor
 
 from sb3_omnet import OMNetSAC
 from sb3_omnet.presets import has_preset, paper_hyperparams
@@ -43,7 +44,8 @@ def main() -> None:
         settings["learning_starts"] = args.learning_starts
     model = OMNetSAC("OMNetSACPolicy", args.env, tensorboard_log=args.logdir, seed=args.seed, verbose=1, **settings)
     model.learn(args.steps, tb_log_name=f"OMNetSAC_{args.env}")
-    mean_return, std_return = evaluate_policy(model, gym.make(args.env), n_eval_episodes=10, deterministic=True)
+    # wrapped in a Monitor, as SB3 advises: evaluate_policy then reads whole episodes from it (and warns without one)
+    mean_return, std_return = evaluate_policy(model, Monitor(gym.make(args.env)), n_eval_episodes=10, deterministic=True)
     print(f"evaluation over 10 deterministic episodes: {mean_return:.1f} +/- {std_return:.1f}")
     saved = Path(args.logdir) / f"omnet_{args.env}.zip"
     model.save(saved)

@@ -118,8 +118,20 @@ def run_zoo(command: str, argv: list[str], entry: Callable[[], object]) -> None:
     except NonFiniteError as error:  # the model and replay buffer were saved; say where, without a traceback
         print(f"sb3-omnet {command}: error: {error}", file=sys.stderr)
         raise SystemExit(1) from None
+    except (AssertionError, ValueError) as error:  # rl_zoo3 finds no model folder, experiment or file: say which, in one line
+        if not _raised_in(error, "get_model_path"):
+            raise
+        fail(command, f"{error} (give -f FOLDER, --algo and --exp-id as sb3-omnet train wrote them)")
     finally:
         sys.argv = saved
+
+
+def _raised_in(error: BaseException, function: str) -> bool:
+    """Whether ``error`` was raised inside a function of that name (the innermost frame of its traceback)."""
+    trace = error.__traceback__
+    while trace is not None and trace.tb_next is not None:
+        trace = trace.tb_next
+    return trace is not None and trace.tb_frame.f_code.co_name == function
 
 
 def train(argv: list[str]) -> None:

@@ -214,6 +214,7 @@ def test_resume_continues_counters_curves_and_evaluations(tmp_path):
         (["train", "--algo", "omnet", "--env", "Pendulum-v1", "--resume", "missing.zip"], "not a checkpoint .zip file"),
         (["train", "--algo", "omnet", "--env", "Pendulum-v1", "-conf", "bad.yml"], "malformed hyperparameter file bad.yml"),
         (["enjoy", "--algo", "nope", "--env", "Pendulum-v1"], "unknown algorithm 'nope'"),
+        (["enjoy", "--algo", "omnet", "--env", "Pendulum-v1", "-f", "nowhere"], "The nowhere/omnet folder was not found"),
         (["frobnicate"], "unknown command"),
     ],
 )

@@ -44,3 +44,12 @@ def test_result_figures_example(tmp_path):
         assert (figures / f"{name}.png").is_file() and (figures / f"{name}.pdf").is_file()
     with np.load(tmp_path / "results/omnet/omnet/Pendulum-v1_1/value_bias.npz") as bias:
         assert list(bias["timesteps"]) == [150.0, 300.0]
+
+
+def test_the_quickstart_evaluates_on_a_monitored_env_without_sb3s_warning(tmp_path):
+    command = [sys.executable, "-W", "always::UserWarning", str(EXAMPLES / "quickstart.py"), "--steps", "1050",
+               "--learning-starts", "1000", "--logdir", str(tmp_path)]  # fmt: skip
+    result = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "evaluation over 10 deterministic episodes" in result.stdout
+    assert "not wrapped with a ``Monitor`` wrapper" not in result.stderr and "Monitor wrapper" not in result.stderr

@@ -42,3 +42,14 @@ def test_a_figure_of_another_size_is_refused(reader, tmp_path, capsys):
     with pytest.raises(SystemExit):
         reader.main([str(tmp_path / "other.png")])
     assert "the calibration is of the 1335 x 542 figure" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("panel", ["Walker2d-v2", "Ant-v2"])
+def test_a_curve_in_another_panel_is_read_through_that_panels_axis(reader, panel):
+    y_zero, px_per_1000, x_zero, px_per_100k = reader.PANELS[panel]
+    image = np.full((542, 1335, 3), 230, dtype=np.uint8)
+    row = round(y_zero - 2500 / 1000 * px_per_1000)
+    first = round(x_zero + 110_000 / 1e5 * px_per_100k)
+    image[row - 1 : row + 2, first : first + 30] = reader.COLOURS["DroQ"]  # DroQ at 2500 from 110K to past 125K
+    found = reader.read_curves(image, reader.COLOURS, (115_000, 125_000), axis=reader.PANELS[panel])
+    assert set(found) == {"DroQ"} and abs(found["DroQ"]["mean"] - 2500) <= 1000 / px_per_1000  # within one pixel row

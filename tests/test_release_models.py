@@ -1,5 +1,6 @@
-"""Models saved by release 0.1.0 (tests/data/release_0.1.0, written by its make.py at that release's code) load with
-today's code and act the same: the same deterministic actions and every critic member's Q at fixed observations."""
+"""Models saved by release 0.1.0 (tests/data/release_0.1.0, written by its make.py at that release's code) and by
+0.2.0.dev0 before issues 71-73 (tests/data/release_0.2.0.dev0) load with today's code and act the same: the same
+deterministic actions and every critic member's Q at fixed observations."""
 
 import importlib
 import importlib.util
@@ -8,18 +9,29 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-HERE = Path(__file__).parent / "data" / "release_0.1.0"
-_spec = importlib.util.spec_from_file_location("release_make", HERE / "make.py")
-assert _spec is not None and _spec.loader is not None
-make = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(make)
+DATA = Path(__file__).parent / "data"
+RELEASES = ("release_0.1.0", "release_0.2.0.dev0")
 
 
+def _make(release: str):
+    spec = importlib.util.spec_from_file_location(f"make_{release.replace('.', '_')}", DATA / release / "make.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+HERE = DATA / "release_0.1.0"
+make = _make("release_0.1.0")
+
+
+@pytest.mark.parametrize("release", RELEASES)
 @pytest.mark.parametrize("name", sorted(make.MODELS))
-def test_a_model_saved_by_0_1_0_loads_and_acts_the_same(name):
-    expected = np.load(HERE / "expected.npz")
-    model = make.MODELS[name].load(HERE / f"{name}.zip", device="cpu")
-    actions, q = make.behaviour(model)
+def test_a_model_saved_by_an_earlier_release_loads_and_acts_the_same(release, name):
+    maker = _make(release)
+    expected = np.load(DATA / release / "expected.npz")
+    model = maker.MODELS[name].load(DATA / release / f"{name}.zip", device="cpu")
+    actions, q = maker.behaviour(model)
     np.testing.assert_allclose(actions, expected[f"{name}_actions"], rtol=0, atol=1e-6)
     np.testing.assert_allclose(q, expected[f"{name}_q"], rtol=0, atol=1e-5)
     assert q.shape[0] == model.critic.n_members and np.ptp(q, axis=0).max() > 0  # the members differ

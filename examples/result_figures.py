@@ -21,7 +21,7 @@ from sb3_omnet.sweeps.grid import load_grid
 TINY = {
     "envs": ["Pendulum-v1"], "seeds": 2, "n_timesteps": 300, "algos": ["omnet", "sac20", "redq"],
     "hyperparams": {"learning_starts": 100, "gradient_steps": 2,
-                    "callback": [{"sb3_omnet.analysis.value_bias.ValueBiasCallback": {"eval_freq": 150, "n_pairs": 200}}]},
+                    "callback": [{"sb3_omnet.callbacks.ValueBiasCallback": {"eval_freq": 150, "n_pairs": 200}}]},
     "train_args": "--eval-freq 100 --eval-episodes 2",
 }  # fmt: skip
 #: a grid shipped with the package (by name) or an experiment's grid file (by path)

@@ -6,7 +6,7 @@ from sb3_contrib import TQC, CrossQ
 from stable_baselines3 import SAC
 from stable_baselines3.common.base_class import BaseAlgorithm
 
-from sb3_omnet.core.callbacks import SubnetEpisodeCallback
+from sb3_omnet.callbacks import SubnetEpisodeCallback
 from sb3_omnet.core.ensemble_sac import EnsembleSAC
 from sb3_omnet.droq import DroQ, SinDroQ
 from sb3_omnet.envs import PointMaze2D

@@ -21,7 +21,7 @@ from stable_baselines3.common.save_util import load_from_zip_file
 from stable_baselines3.common.vec_env import VecEnv
 
 from sb3_omnet import ALGORITHMS
-from sb3_omnet.analysis.value_bias import ValueBiasCallback
+from sb3_omnet.callbacks.value_bias import ValueBiasCallback
 from sb3_omnet.common.checkpoints import AtomicCheckpointCallback, replay_buffer_of
 from sb3_omnet.common.parallel_train import ParallelTrainCallback
 from sb3_omnet.common.tensorboard import TensorBoardLayoutCallback

@@ -484,7 +484,7 @@ def test_bad_inputs_exit_with_one_line(argv, message, capsys, tmp_path, monkeypa
 
 
 def test_position_recorder_saves_reached_positions_and_continues_after_a_resume(tmp_path):
-    from sb3_omnet.analysis.visitation import PositionRecorder
+    from sb3_omnet.callbacks.positions import PositionRecorder
 
     model = sb3_omnet.OMNetSAC("MlpPolicy", "PointMaze2D-v0", learning_starts=1000, buffer_size=1000, seed=0)
     model.learn(60, callback=PositionRecorder(str(tmp_path), save_freq=25))  # 50-step episodes: one ends at step 50

@@ -147,7 +147,7 @@ def test_value_bias_measures_each_checkpoint_afterwards(trained, tmp_path):
 
     from sb3_omnet.analysis.figures import value_bias_curves
     from sb3_omnet.analysis.runs import find_runs
-    from sb3_omnet.analysis.value_bias import ValueBiasCallback
+    from sb3_omnet.callbacks.value_bias import ValueBiasCallback
 
     run = tmp_path / "logs" / "omnet" / "Pendulum-v1_1"
     shutil.copytree(trained / "logs" / "omnet" / "Pendulum-v1_1", run)

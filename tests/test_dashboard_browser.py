@@ -17,7 +17,7 @@ import pytest
 from stable_baselines3.common.callbacks import EvalCallback
 
 from sb3_omnet import OMNetSAC
-from sb3_omnet.analysis.value_bias import ValueBiasCallback
+from sb3_omnet.callbacks.value_bias import ValueBiasCallback
 from sb3_omnet.common.tensorboard import LAYOUT
 
 sync_api = pytest.importorskip("playwright.sync_api", reason="playwright drives the browser: pip install playwright")

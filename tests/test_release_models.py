@@ -51,7 +51,10 @@ def test_the_saved_models_differ_from_a_fresh_model():
         ("sb3_omnet.common.ensemble_sac", "sb3_omnet.core.ensemble_sac", "EnsembleSAC"),
         ("sb3_omnet.common.policies", "sb3_omnet.core.policies", "EnsembleSACPolicy"),
         ("sb3_omnet.common.masks", "sb3_omnet.core.masks", "SubnetMasks"),
-        ("sb3_omnet.common.value_bias", "sb3_omnet.analysis.value_bias", "ValueBiasCallback"),
+        ("sb3_omnet.common.value_bias", "sb3_omnet.callbacks.value_bias", "ValueBiasCallback"),
+        ("sb3_omnet.analysis.value_bias", "sb3_omnet.callbacks.value_bias", "ValueBiasCallback"),
+        ("sb3_omnet.analysis.visitation", "sb3_omnet.callbacks.positions", "PositionRecorder"),
+        ("sb3_omnet.core.callbacks", "sb3_omnet.callbacks.subnet_episodes", "SubnetEpisodeCallback"),
         ("sb3_omnet.common.wrappers", "sb3_omnet.envs.wrappers", "EpisodeObservationNoise"),
     ],
 )

@@ -6,7 +6,7 @@ from stable_baselines3 import SAC
 from stable_baselines3.common.logger import configure
 
 from sb3_omnet import SAC20, OMNetSAC
-from sb3_omnet.analysis.value_bias import ValueBiasCallback, soft_returns
+from sb3_omnet.callbacks.value_bias import ValueBiasCallback, soft_returns
 
 
 def test_soft_returns_follow_the_entropy_bonus_recursion():
@@ -148,7 +148,7 @@ def test_cli_value_bias_env_has_the_training_wrappers(tmp_path, monkeypatch):
               "learning_starts:50", "gradient_steps:1", "policy_delay:1", "batch_size:16",
               "policy_kwargs:dict(net_arch=[8])",
               "env_wrapper:[{'sb3_omnet.envs.wrappers.EpisodeObservationNoise': {'sigma_max': 50.0}}]",
-              "callback:[{'sb3_omnet.analysis.value_bias.ValueBiasCallback': {'eval_freq': 100, 'n_pairs': 20}}]",
+              "callback:[{'sb3_omnet.callbacks.ValueBiasCallback': {'eval_freq': 100, 'n_pairs': 20}}]",
               ])  # fmt: skip
     assert len(seen) == 1
     # Pendulum's observations lie in [-8, 8]; the episode's offset, drawn in [-50, 50] per dimension, shows

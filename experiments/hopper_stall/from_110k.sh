@@ -22,4 +22,4 @@ fi
 extra=()
 if [ $# -gt 0 ] && [ "$1" = -params ]; then shift; extra=("$@"); fi
 LABEL=$LABEL N=130000 EVAL_FREQ=5000 SAVE_FREQ=5000 exec bash "$(dirname "$0")/../mujoco_tasks/run.sh" "$RUNS" omnet Hopper-v4 0 \
-  -params "callback:[{'sb3_omnet.analysis.value_bias.ValueBiasCallback': {'eval_freq': 5000}}]" "${extra[@]}"
+  -params "callback:[{'sb3_omnet.callbacks.ValueBiasCallback': {'eval_freq': 5000}}]" "${extra[@]}"

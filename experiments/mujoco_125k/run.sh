@@ -8,4 +8,4 @@
 set -eu
 RUNS=$1; ALGO=$2; ENV=$3; SEED=$4
 N=125000 EVAL_FREQ=5000 SAVE_FREQ=5000 exec bash "$(dirname "$0")/../mujoco_tasks/run.sh" "$RUNS" "$ALGO" "$ENV" "$SEED" \
-  -params "callback:[{'sb3_omnet.analysis.value_bias.ValueBiasCallback': {'eval_freq': 5000}}]"
+  -params "callback:[{'sb3_omnet.callbacks.ValueBiasCallback': {'eval_freq': 5000}}]"

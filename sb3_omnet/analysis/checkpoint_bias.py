@@ -1,6 +1,6 @@
 """
 ``sb3-omnet value-bias RUN``: the value bias of a run's checkpoints, measured afterwards with the protocol of
-:class:`~sb3_omnet.analysis.value_bias.ValueBiasCallback`, for runs trained without it. The result is the run's
+:class:`~sb3_omnet.callbacks.value_bias.ValueBiasCallback`, for runs trained without it. The result is the run's
 ``value_bias.npz``, the file the callback writes, so ``sb3-omnet plot`` draws it as it draws a measured one.
 """
 
@@ -16,7 +16,7 @@ from stable_baselines3.common.logger import Logger
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from sb3_omnet.analysis.diagnose import find_checkpoints
-from sb3_omnet.analysis.value_bias import VALUE_BIAS_FILE, ValueBiasCallback
+from sb3_omnet.callbacks.value_bias import VALUE_BIAS_FILE, ValueBiasCallback
 
 _UNSUPPORTED = ("normalize", "env_wrapper", "frame_stack")  # rl_zoo3 settings that change the env the agent sees
 

@@ -13,7 +13,7 @@ import numpy as np
 import yaml
 
 import sb3_omnet
-from sb3_omnet.analysis.value_bias import VALUE_BIAS_FILE
+from sb3_omnet.callbacks.value_bias import VALUE_BIAS_FILE
 
 
 class _ArgsLoader(yaml.SafeLoader):

@@ -1,37 +1,18 @@
-"""Callbacks of the subnet actor: OMNet draws one actor subnet per rollout episode (Section 3.3)."""
+"""
+:func:`callback_list`, what ``learn(callback=...)`` accepts as a list. ``SubnetEpisodeCallback`` moved to
+:mod:`sb3_omnet.callbacks.subnet_episodes` (issue 72: the training-time callbacks in one room); its old name here
+forwards to it, with a DeprecationWarning.
+"""
 
-import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback, ConvertCallback
 from stable_baselines3.common.type_aliases import MaybeCallback
+
+from sb3_omnet.common._moved import forward
+
+__getattr__ = forward(__name__, "sb3_omnet.callbacks.subnet_episodes")
 
 
 def callback_list(callback: MaybeCallback) -> list[BaseCallback]:
     """:return: what ``learn(callback=...)`` accepts (a callback, a function, a list of them, or ``None``) as a list"""
     callbacks = callback if isinstance(callback, list) else [] if callback is None else [callback]
     return [c if isinstance(c, BaseCallback) else ConvertCallback(c) for c in callbacks]
-
-
-class SubnetEpisodeCallback(BaseCallback):
-    """
-    At the end of each episode of each env (random warm-up episodes included), log which actor subnet
-    drove it and draw the subnet that drives that env's next episode. ``OMNetSAC.learn`` adds it to the
-    user's callbacks by itself.
-
-    Logged: ``subnets/rollout_episodes_<k>`` (episodes driven by subnet k so far) and
-    ``subnets/ep_rew_mean_<k>`` (mean return of those episodes since the last log dump).
-
-    :param verbose: verbosity level
-    """
-
-    def _on_step(self) -> bool:
-        acting = self.model.actor.acting  # type: ignore[attr-defined]
-        dones = np.flatnonzero(self.locals["dones"])
-        if len(dones) == 0 or acting is None:
-            return True
-        for env, subnet in zip(dones, acting.end_episodes(dones)):
-            episode = self.locals["infos"][env].get("episode")
-            if episode is not None:
-                self.logger.record_mean(f"subnets/ep_rew_mean_{subnet}", float(episode["r"]))
-        for subnet, count in enumerate(acting.episode_counts.tolist()):
-            self.logger.record(f"subnets/rollout_episodes_{subnet}", count)
-        return True

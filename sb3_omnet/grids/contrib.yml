@@ -7,5 +7,5 @@ envs: [Hopper-v4, Walker2d-v4, Ant-v4, Humanoid-v4]
 seeds: 10
 train_args: "--eval-freq 5000 --eval-episodes 10 --save-freq 25000"
 hyperparams:
-  callback: ["sb3_omnet.analysis.value_bias.ValueBiasCallback"]
+  callback: ["sb3_omnet.callbacks.ValueBiasCallback"]
 algos: [crossq, tqc]

@@ -32,7 +32,7 @@ PointMaze2D-v0:
   learning_starts: 1000
   policy_kwargs: "dict(n_critics=2, dropout=0.01, layer_norm=True, net_arch=[256, 256])"
   # every position reached, for the visitation maps (sb3-omnet maze-visitation)
-  callback: sb3_omnet.analysis.visitation.PositionRecorder
+  callback: sb3_omnet.callbacks.PositionRecorder
   target_entropy: 'auto'
 Pendulum-v1:
   <<: *paper

@@ -27,7 +27,7 @@ PointMaze2D-v0:
   n_timesteps: 30000
   learning_starts: 1000
   # every position reached, for the visitation maps (sb3-omnet maze-visitation)
-  callback: sb3_omnet.analysis.visitation.PositionRecorder
+  callback: sb3_omnet.callbacks.PositionRecorder
   policy_kwargs: "dict(net_arch=[256, 256])"
   target_entropy: 'auto'
 Pendulum-v1:

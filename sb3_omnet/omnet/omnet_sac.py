@@ -11,7 +11,7 @@ the ensemble configuration below, with ``N = subnets`` members that are masked v
 - actor step (every ``policy_delay`` gradient steps): a random actor subnet i maximises the mean Q of
   ALL N critic subnets, then the entropy coefficient is updated as in SAC;
 - rollouts: each episode of each env is driven by one actor subnet drawn at its start
-  (:class:`sb3_omnet.core.callbacks.SubnetEpisodeCallback`).
+  (:class:`sb3_omnet.callbacks.subnet_episodes.SubnetEpisodeCallback`).
 
 To read the whole update in one sitting, plain PyTorch and top to bottom, see ``examples/omnet_single_file.py``: the
 same step, which ``tests/test_single_file.py`` checks against :meth:`OMNetSAC.train` parameter for parameter.
@@ -26,8 +26,9 @@ from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
 
+from sb3_omnet.callbacks.subnet_episodes import SubnetEpisodeCallback
 from sb3_omnet.common.validation import check_int
-from sb3_omnet.core.callbacks import SubnetEpisodeCallback, callback_list
+from sb3_omnet.core.callbacks import callback_list
 from sb3_omnet.core.ensemble_sac import EnsembleSAC
 from sb3_omnet.omnet.policies import OMNetCnnPolicy, OMNetMultiInputPolicy, OMNetSACPolicy
 

@@ -8,7 +8,7 @@ envs: [Hopper-v4]
 seeds: 2
 train_args: "--eval-freq 2500 --eval-episodes 10 --save-freq 5000"
 hyperparams:
-  callback: ["sb3_omnet.analysis.value_bias.ValueBiasCallback"]
+  callback: ["sb3_omnet.callbacks.ValueBiasCallback"]
 algos: [omnet]
 experiments:
   - label: omnet

@@ -7,5 +7,5 @@ envs: [Hopper-v4]
 seeds: 2
 train_args: "--eval-freq 2500 --eval-episodes 10 --save-freq 5000"
 hyperparams:
-  callback: ["sb3_omnet.analysis.value_bias.ValueBiasCallback"]
+  callback: ["sb3_omnet.callbacks.ValueBiasCallback"]
 algos: [omnet, sac20, sinsac, sac]

@@ -1,10 +1,12 @@
-"""sb3-omnet: OMNet ("One is More") and its high-replay-ratio baselines as Stable-Baselines3 algorithms."""
+"""
+sb3-omnet: OMNet ("One is More") and its high-replay-ratio baselines as Stable-Baselines3 algorithms. This face hands
+on the public names; the algorithms by name live in :mod:`sb3_omnet.registry`.
+"""
 
 from importlib.metadata import PackageNotFoundError, version
 
 from sb3_contrib import TQC, CrossQ
 from stable_baselines3 import SAC
-from stable_baselines3.common.base_class import BaseAlgorithm
 
 from sb3_omnet.callbacks import SubnetEpisodeCallback
 from sb3_omnet.core.ensemble_sac import EnsembleSAC
@@ -12,6 +14,7 @@ from sb3_omnet.droq import DroQ, SinDroQ
 from sb3_omnet.envs import PointMaze2D
 from sb3_omnet.omnet import OMNetSAC, OMNetSACPolicy
 from sb3_omnet.redq import REDQ
+from sb3_omnet.registry import ALGORITHMS, CONTRIB_ALGORITHMS, PAPER_ALGORITHMS
 from sb3_omnet.sac20 import SAC20, SinSAC
 from sb3_omnet.srsac import SRSAC, SRSinSAC
 
@@ -19,23 +22,6 @@ try:
     __version__ = version("sb3-omnet")
 except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0.0.0"
-
-#: every algorithm of the paper's comparison; ``SAC`` is Stable-Baselines3's own (replay ratio 1)
-PAPER_ALGORITHMS: dict[str, type[BaseAlgorithm]] = {
-    "omnet": OMNetSAC,
-    "sac": SAC,
-    "sac20": SAC20,
-    "redq": REDQ,
-    "droq": DroQ,
-    "srsac": SRSAC,
-    "sinsac": SinSAC,
-    "sindroq": SinDroQ,
-    "srsinsac": SRSinSAC,
-}
-#: the sb3-contrib baselines users compare with today, re-exported as SAC is, with their own papers' settings
-CONTRIB_ALGORITHMS: dict[str, type[BaseAlgorithm]] = {"crossq": CrossQ, "tqc": TQC}
-#: every algorithm the command line, the sweeps and the analyses know
-ALGORITHMS: dict[str, type[BaseAlgorithm]] = {**PAPER_ALGORITHMS, **CONTRIB_ALGORITHMS}
 
 __all__ = [
     "ALGORITHMS",

@@ -121,3 +121,19 @@ def test_a_rebuilt_run_keeps_the_flops_ratio_of_a_summary_of_one_env(tmp_path):
     assert both == pytest.approx({"omnet": 0.21, "sac20": 0.27, "redq": 1.0})  # the same ratios on both envs
     assert "| omnet | 1534.8 / 1.00, 3 | 2118.2 / 1.00, 3 | 1.00 | 0.21 |" in (tmp_path / "both" / "summary.md").read_text()
     assert all(run.flops_vs_redq is None for run in rebuild_runs(tmp_path / "both" / "summary.md"))
+
+
+def test_plot_writes_each_runs_window_score_and_mean_bias_unrounded(tmp_path):
+    _runs_with_bias(tmp_path / "runs")
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), *PLOT])
+    rows = json.loads((tmp_path / "fig" / "summary.json").read_text())["per_run"]
+    runs = find_runs(tmp_path / "runs")
+    assert len(rows) == len(runs)
+    table = (tmp_path / "fig" / "per_run.md").read_text()
+    for row in rows:
+        (run,) = [r for r in runs if (r.label, r.env, r.seed) == (row["label"], row["env"], row["seed"])]
+        window = run.timesteps > run.timesteps.max() - int(PLOT[PLOT.index("--last-steps") + 1])
+        assert row["score"] == pytest.approx(float(run.mean_returns[window].mean()), rel=1e-12)
+        with np.load(run.path / "value_bias.npz") as bias:
+            assert row["mean_abs_bias"] == pytest.approx(float(np.abs(bias["normalized_mean"]).mean()), rel=1e-12)
+        assert f"| {row['label']} | {row['env']} | {row['seed']} |" in table

@@ -93,6 +93,7 @@ def _per_run_scores(groups: dict, curves: dict, last_steps: int, out: Path) -> t
     :return: the markdown table and its rows
     """
     from sb3_omnet.analysis.runs import load_value_bias, seed_scores
+    from sb3_omnet.analysis.summaries import PER_RUN_TITLE
 
     rows: list[dict[str, Any]] = []
     for (label, env), group in sorted(groups.items()):
@@ -105,8 +106,8 @@ def _per_run_scores(groups: dict, curves: dict, last_steps: int, out: Path) -> t
             rows.append({"label": label, "env": env, "run": shown(run.path, out), "seed": run.seed,
                          "score": float(score), "mean_abs_bias": bias.get(id(run))})  # fmt: skip
     lines = [
-        f"Per run: the window score (mean evaluation return over the last {last_steps} env steps, as the verdicts score "
-        "it) and the mean |normalized value bias| over the value-bias checkpoints kept:",
+        f"{PER_RUN_TITLE} the window score (mean evaluation return over the last {last_steps} env steps, as the verdicts "
+        "score it) and the mean |normalized value bias| over the value-bias checkpoints kept:",
         "",
         "| label | env | seed | run | window score | mean \\|bias\\| |",
         "|---|---|---|---|---|---|",
@@ -239,7 +240,9 @@ def plot(argv: list[str]) -> None:
     bias = figures.value_bias_markdown(bias_curves, raw_bias)
     bias_improvements = _value_bias_statistics(bias_curves, runs, args.of, args.verdicts, args.bias_from)
     per_run, per_run_rows = _per_run_scores(groups, bias_curves, args.last_steps, out)
-    markdown = "\n\n".join(sections + [part for part in (bias, bias_improvements.pop("markdown", ""), per_run) if part])
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "per_run.md").write_text(per_run + "\n")  # beside summary.md, which a rebuild from its tables reproduces
+    markdown = "\n\n".join(sections + [part for part in (bias, bias_improvements.pop("markdown", "")) if part])
     if curves is None:
         markdown += "\n\nThe normalized score is not defined here (a best average return <= 0): no normalized-score curves."
     data = {"normalized_scores": table, "flops_vs_redq": flops, "rliable": None if isinstance(stats, str) else stats,
@@ -248,7 +251,7 @@ def plot(argv: list[str]) -> None:
             "runs": [shown(r.path, out) for r in runs], "per_run": per_run_rows}  # fmt: skip
     _write(out, "summary", markdown, data)
     print(markdown)
-    print(f"wrote {', '.join(str(p) for p in written)} and {out / 'summary.md'}, {out / 'summary.json'}")
+    print(f"wrote {', '.join(str(p) for p in written)} and {out / 'summary.md'}, {out / 'summary.json'}, {out / 'per_run.md'}")
 
 
 def _published_numbers(items: list[str]) -> dict[str, float]:

@@ -17,6 +17,8 @@ from sb3_omnet.analysis.runs import Run
 
 RETURNS_TITLE = "Evaluation returns"
 BIAS_TITLE = "Normalized value bias"
+#: the per-run scores (sb3-omnet plot's per_run.md)
+PER_RUN_TITLE = "Per run:"
 # label | env | env steps | mean ± std | per seed [| Q - G per seed: the value-bias table since it has the column]
 _ROW = re.compile(r"^\| (\S+) \| (\S+) \| (\d+) \| [^|]+ \| ([^|]+) \|(?: ([^|]+) \|)?$")
 
@@ -37,6 +39,8 @@ def summary_tables(markdown: str) -> dict[str, Table]:
             section = "returns"
         elif line.startswith(BIAS_TITLE):
             section = "bias"
+        elif line.startswith(PER_RUN_TITLE):  # a per_run.md pasted into a summary is not read back
+            section = None
         match = _ROW.match(line)
         if section is None or match is None:
             continue

@@ -12,6 +12,7 @@ from collections.abc import Iterator
 
 import torch as th
 from stable_baselines3.common.distributions import SquashedDiagGaussianDistribution, StateDependentNoiseDistribution
+from stable_baselines3.common.preprocessing import get_action_dim
 from stable_baselines3.common.type_aliases import PyTorchObs
 from torch.nn import functional as F
 
@@ -116,7 +117,7 @@ def q_action_spread(critic: EnsembleCritic, obs: PyTorchObs, reduction: str = "m
     """
     first = map_observations(lambda x: x[:SPREAD_STATES], obs)
     n_states = next(iter(first.values())).shape[0] if isinstance(first, dict) else first.shape[0]
-    action_dim = critic.action_space.shape[0]  # type: ignore[index]
+    action_dim = get_action_dim(critic.action_space)  # flat: a Box of any shape, as the critic's inputs
     device = critic.device
     generator = th.Generator(device=device).manual_seed(0)
     actions = th.rand(n_states * SPREAD_ACTIONS, action_dim, generator=generator, device=device) * 2 - 1

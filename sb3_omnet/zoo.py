@@ -5,7 +5,6 @@ TensorBoard layout. ``sb3-omnet train`` runs rl_zoo3's own ``train`` with :class
 """
 
 import contextlib
-import inspect
 import os
 from typing import Any
 
@@ -26,7 +25,7 @@ from sb3_omnet.common.checkpoints import AtomicCheckpointCallback, replay_buffer
 from sb3_omnet.common.parallel_train import ParallelTrainCallback
 from sb3_omnet.common.tensorboard import TensorBoardLayoutCallback
 from sb3_omnet.core.ensemble_sac import EnsembleSAC
-from sb3_omnet.core.resume import apply_after, check_policy_kwargs, plan_load
+from sb3_omnet.core.resume import apply_after, check_policy_kwargs, hyperparameter_names, plan_load
 from sb3_omnet.presets import ZOO_KEYS
 
 #: the net_arch names the samplers draw from (rl_zoo3's converter maps them to layer sizes)
@@ -95,15 +94,8 @@ def register() -> None:
 
 def accepted_hyperparameters(algo: str) -> set[str]:
     """Every hyperparameter key a file or ``-params`` may give ``algo``: its constructor arguments and rl_zoo3's keys."""
-    names: set[str] = set(ZOO_KEYS)
-    for klass in ALGORITHMS[algo].__mro__:
-        if "__init__" not in klass.__dict__:
-            continue
-        parameters = inspect.signature(klass.__dict__["__init__"]).parameters.values()
-        names |= {p.name for p in parameters if p.kind not in (p.VAR_KEYWORD, p.VAR_POSITIONAL)}
-        if not any(p.kind == p.VAR_KEYWORD for p in parameters):
-            break
-    return names - {"self", "env", "_init_setup_model", "tensorboard_log", "seed", "verbose", "device"}
+    names = set(ZOO_KEYS) | hyperparameter_names(ALGORITHMS[algo]) | {"policy"}
+    return names - {"tensorboard_log", "seed", "verbose", "device"}
 
 
 class OMNetExperimentManager(ExperimentManager):

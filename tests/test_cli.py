@@ -336,7 +336,7 @@ def test_resume_with_other_eval_episodes_is_a_usage_error(tmp_path):
     import gymnasium as gym
     from stable_baselines3.common.callbacks import EvalCallback
 
-    from sb3_omnet.zoo import UsageError, _restore_evaluations
+    from sb3_omnet.zoo.exp_manager import UsageError, _restore_evaluations
 
     path = tmp_path / "evaluations.npz"
     np.savez(path, timesteps=np.array([100]), results=np.zeros((1, 3)), ep_lengths=np.ones((1, 3)))
@@ -352,7 +352,7 @@ def test_resume_with_other_eval_episodes_is_a_usage_error(tmp_path):
 )  # fmt: skip
 def test_a_missing_optional_package_is_one_line_naming_its_extra(tmp_path, monkeypatch, capsys, command, module, extra):
     from sb3_omnet import cli as cli_module
-    from sb3_omnet.analysis import commands
+    from sb3_omnet.cli import analysis as commands
 
     monkeypatch.setitem(sys.modules, module, None)  # as if not installed: importing it raises ModuleNotFoundError
     if command[0] == "plot":  # a command that imports the package on its way

@@ -59,7 +59,7 @@ def test_find_cycle_finds_a_known_circle():
 def test_no_import_circle_between_the_package_modules():
     graph = import_graph()
     assert "sb3_omnet.cli" in graph["sb3_omnet.__main__"]  # the graph sees the imports
-    assert "sb3_omnet.zoo_commands" in graph["sb3_omnet.sweeps.trials"]  # function-level ones too
+    assert "sb3_omnet.zoo.scripts" in graph["sb3_omnet.sweeps.trials"]  # function-level ones too
     assert find_cycle(graph) is None
 
 

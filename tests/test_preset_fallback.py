@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from sb3_omnet import zoo_commands
+from sb3_omnet.zoo import scripts as zoo_commands
 from sb3_omnet.presets import PresetFallbackWarning, has_preset, paper_hyperparams
 from sb3_omnet.sweeps.grid import _hyperparams
 

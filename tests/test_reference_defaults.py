@@ -117,9 +117,9 @@ def test_actor_update_order(order):
     seen = []  # per actor update: its observations and the critic's first weight as the actor saw it
     original = model._actor_update
 
-    def record(obs, subnet, step, train_record):
+    def record(obs, subnet, step, train_record, diagnostics):
         seen.append((obs.clone(), model.critic.q_net.linears[0].weight.detach().clone()))
-        return original(obs, subnet, step, train_record)
+        return original(obs, subnet, step, train_record, diagnostics)
 
     model._actor_update = record
     steps = []  # the critic's minibatch and weight after each critic step

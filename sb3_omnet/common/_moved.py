@@ -6,6 +6,9 @@ import warnings
 from collections.abc import Callable
 from typing import Any
 
+#: the release that removes the old names (CHANGELOG.md)
+REMOVAL = "0.3.0"
+
 
 def forward(old: str, new: str) -> Callable[[str], Any]:
     """
@@ -17,7 +20,8 @@ def forward(old: str, new: str) -> Callable[[str], Any]:
     def __getattr__(name: str) -> Any:
         if name.startswith("__"):
             raise AttributeError(name)
-        warnings.warn(f"{old} moved to {new} in sb3-omnet 0.2.0: import {name} from there", DeprecationWarning, stacklevel=2)
+        warnings.warn(f"{old} moved to {new} in sb3-omnet 0.2.0: import {name} from there ({old} goes in {REMOVAL})",
+                      DeprecationWarning, stacklevel=2)  # fmt: skip
         return getattr(importlib.import_module(new), name)
 
     return __getattr__

@@ -15,48 +15,31 @@ ONE network) and in three rules applied to it at every gradient step:
 The whole update step reads top to bottom in :meth:`EnsembleSAC.train`.
 """
 
-import inspect
-import io
 import itertools
-import pathlib
-import pickle
 import time
-import warnings
-import zipfile
-from collections.abc import Callable
-from dataclasses import dataclass, field
-from typing import Any, ClassVar, Literal, NamedTuple
+from typing import Any, ClassVar, Literal
 
 import gymnasium as gym
-import numpy as np
 import torch as th
 from gymnasium import spaces
-from stable_baselines3 import SAC
 from stable_baselines3.common.buffers import ReplayBuffer
-from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.policies import BasePolicy
-from stable_baselines3.common.save_util import load_from_zip_file
-from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, PyTorchObs, Schedule
+from stable_baselines3.common.type_aliases import GymEnv, PyTorchObs, Schedule
 from stable_baselines3.common.utils import get_parameters_by_name
 from stable_baselines3.common.vec_env import VecCheckNan
 
-from sb3_omnet.common.checkpoints import CheckpointError, atomic_write, check_model_file
-from sb3_omnet.common.observations import map_observations
-from sb3_omnet.common.rng import restart_episodes, restore_rng_states
-from sb3_omnet.common.tensorboard import TensorBoardLayoutCallback
-from sb3_omnet.common.validation import check, check_int, is_int
-from sb3_omnet.core.callbacks import callback_list
+from sb3_omnet.core.arguments import check_algorithm_args, check_members, check_spaces
 from sb3_omnet.core.diagnostics import action_gradient_stats, policy_stats, readouts
 from sb3_omnet.core.optim import fused_polyak_update, subnet_step
+from sb3_omnet.core.persistence import NonFiniteError, PersistentSAC
 from sb3_omnet.core.policies import (
     EnsembleActor,
     EnsembleCnnPolicy,
     EnsembleCritic,
     EnsembleMultiInputPolicy,
     EnsembleSACPolicy,
-    check_observation_space,
 )
 from sb3_omnet.core.profiling import (
     ACTOR_STEP,
@@ -65,138 +48,27 @@ from sb3_omnet.core.profiling import (
     CRITIC_LOSS,
     CRITIC_STEP,
     LOGGING,
-    NEXT_ACTIONS,
     POLYAK,
     REPLAY_SAMPLING,
     TD_TARGET,
     phase,
 )
-from sb3_omnet.core.resume import apply_after, plan_load
+from sb3_omnet.core.sampling import Batches, Draws, NextActions, StepDraws, at_step, draw_members, sample_batches, td_target
+from sb3_omnet.core.train_log import LoggedSAC, TrainRecord, count_updates, fetch_scalars, write_logs
+
+#: names that lived here before their own modules (0.2.0); old imports of them keep working
+__all__ = ["Batches", "Draws", "EnsembleSAC", "NonFiniteError", "StepDraws", "TrainRecord", "check_algorithm_args",
+           "check_spaces"]  # fmt: skip
 
 ActorQReduction = Literal["mean", "min"]
 #: attributes of models saved by sb3-omnet 0.1.0 before the vocabulary of docs/core.md, and their names now
 RENAMED_ATTRIBUTES = {"n_updated_critics": "n_updated_members", "n_target_critics": "n_target_members"}
+#: where a gradient step's actor update runs: with the critic update (REDQ's order: on its minibatch, before its
+#: optimizer step) or after it (DroQ's: after the critic's step and the Polyak update, on a minibatch of its own)
 ActorUpdate = Literal["with_critic", "after_critic"]
-#: where in a gradient step its actor update runs (:meth:`EnsembleSAC._actor_update_point`); None: none at this step
-ActorUpdatePoint = Literal["before_critic_step", "after_critic_step"] | None
 
 
-class Batches(NamedTuple):
-    """
-    The minibatches of one env step, sampled in one go: every tensor is ``(gradient_steps, batch, ...)``
-    (observations: a tensor, or a dict of such tensors for ``Dict`` spaces).
-    """
-
-    observations: PyTorchObs
-    actions: th.Tensor
-    next_observations: PyTorchObs
-    rewards: th.Tensor
-    dones: th.Tensor
-    discounts: th.Tensor | float
-    actor_observations: PyTorchObs | None = None  # (actor updates, batch, ...): fresh minibatches for the actor
-
-
-class StepDraws(NamedTuple):
-    """The members one gradient step uses, as host ints (``None``: every member / the dense actor)."""
-
-    updated: list[int] | None  # critic members trained
-    target: list[int] | None  # members whose min is the TD target
-    actor: list[int] | None  # actor subnet trained by the actor loss (at an actor update)
-
-
-class Draws(NamedTuple):
-    """
-    Random member indices for every gradient step of one env step (``None``: every member / dense actor), as
-    host (CPU) tensors of shape ``(G, k)``: the step passes them on as ints, so selecting members costs no kernel
-    and no sync.
-    """
-
-    updated: th.Tensor | None  # (G, n_updated_members): critic members trained
-    target: th.Tensor | None  # (G, n_target_members): members whose min is the TD target
-    next_action: th.Tensor | None  # (G, 1): actor subnet that gives a' in the TD target
-    actor: th.Tensor | None  # (G, 1): actor subnet trained by the actor loss
-
-    def steps(self, gradient_steps: int) -> list[StepDraws]:
-        """:return: the draws of each of the ``gradient_steps`` steps, as lists of ints"""
-        columns = [[None] * gradient_steps if t is None else t.tolist() for t in (self.updated, self.target, self.actor)]
-        return [StepDraws(*row) for row in zip(*columns)]
-
-
-@dataclass
-class TrainRecord:
-    """What one ``train`` call did, for its logs and update counters (losses and statistics as 0-dim tensors)."""
-
-    critic_steps: list[int] = field(default_factory=list)  # the gradient steps that ran (not skipped as non-finite)
-    critic_losses: list[th.Tensor] = field(default_factory=list)
-    actor_steps: list[int] = field(default_factory=list)  # the gradient steps with an actor update
-    actor_stats: list[dict[str, th.Tensor]] = field(default_factory=list)  # per actor update: logger key -> value
-
-
-class NextActions:
-    """
-    ``a' ~ pi(.|s')`` and ``alpha log pi(a'|s')`` for the TD target of each gradient step of one env step.
-
-    The actor and the entropy coefficient stay the same from one actor update to the next, so the steps up to and
-    including the next actor update get theirs from ONE batched actor pass, run when the first of them asks (with
-    infinitely many subnets the masks change every step: one pass per step).
-
-    :param actor: the actor (its subnet ``subnets[s]`` samples step s's a')
-    :param ent_coef: the current entropy coefficient, read when a pass runs
-    :param next_observations: every step's s', shape ``(G, B, ...)``
-    :param subnets: the actor subnet of each step's a', shape ``(G, 1)``; ``None`` for a dense actor
-    :param actor_update_due: for each step, whether it ends with an actor update
-    :param per_step: one pass per step (the masks change every step)
-    """
-
-    def __init__(
-        self,
-        actor: EnsembleActor,
-        ent_coef: Callable[[], th.Tensor],
-        next_observations: PyTorchObs,
-        subnets: th.Tensor | None,
-        actor_update_due: list[bool],
-        per_step: bool,
-    ) -> None:
-        self.actor, self.ent_coef, self.next_observations = actor, ent_coef, next_observations
-        self.subnets, self.actor_update_due, self.per_step = subnets, actor_update_due, per_step
-        self._start = self._end = 0
-        self._actions, self._entropy = th.empty(0), th.empty(0)
-
-    def _segment_end(self, start: int) -> int:
-        """The end (exclusive) of the steps from ``start`` that see the same actor: up to and including its next update."""
-        if self.per_step:
-            return start + 1
-        due = self.actor_update_due
-        return next((s + 1 for s in range(start, len(due)) if due[s]), len(due))
-
-    def at(self, step: int) -> tuple[th.Tensor, th.Tensor]:
-        """:return: step ``step``'s a' ``(B, action_dim)`` and ``alpha log pi(a'|s')`` ``(B, 1)`` (steps asked in order)"""
-        if step >= self._end:
-            self._start, self._end = step, self._segment_end(step)
-            subnets = None if self.subnets is None else self.subnets[self._start : self._end, 0].tolist()
-            with phase(NEXT_ACTIONS):
-                next_obs = _at(self.next_observations, slice(self._start, self._end))
-                self._actions, log_probs = self.actor.action_log_prob_steps(next_obs, subnets)
-                self._entropy = self.ent_coef() * log_probs.unsqueeze(-1)
-        return self._actions[step - self._start], self._entropy[step - self._start]
-
-
-def _distinct_indices(rows: int, n: int, k: int) -> th.Tensor:
-    """
-    ``rows`` independent draws of ``k`` distinct indices out of ``n`` (uniform subsets, without replacement),
-    each row sorted: only the subset matters (a min or a sum over it), and sorted pairs select as views.
-    """
-    if k == 1:
-        return th.randint(n, (rows, 1))
-    return th.rand(rows, n).argsort(dim=1)[:, :k].sort(dim=1).values
-
-
-def _at(obs: PyTorchObs, index: int | slice) -> PyTorchObs:
-    """``obs[index]`` along the first (gradient step) dimension, for a tensor or each tensor of a dict."""
-    return {key: value[index] for key, value in obs.items()} if isinstance(obs, dict) else obs[index]
-
-
-class EnsembleSAC(SAC):
+class EnsembleSAC(PersistentSAC, LoggedSAC):
     """
     High-replay-ratio SAC over a critic ensemble evaluated in batched passes (see the module docstring).
 
@@ -368,6 +240,8 @@ class EnsembleSAC(SAC):
         if _init_setup_model:
             self._setup_model()
 
+    checked_constructor = __init__  # whose defaults complete the changed arguments a load checks
+
     def _setup_model(self) -> None:
         for old, new in RENAMED_ATTRIBUTES.items():  # a model saved before the renaming, being loaded
             if old in self.__dict__:
@@ -379,17 +253,10 @@ class EnsembleSAC(SAC):
                 f"{sorted(self.policy_aliases)} or a subclass of EnsembleSACPolicy (SB3's SACPolicy has no critic ensemble)"
             )
         super()._setup_model()
+        # SB3 has just parsed ent_coef ("auto_0.1") into the learned coefficient's start: kept for reset_networks
+        self._initial_log_ent_coef = None if self.log_ent_coef is None else self.log_ent_coef.detach().clone()
         n_members = self.critic.n_members
-        if self.required_n_members is not None and n_members != self.required_n_members:
-            raise ValueError(
-                f"n_critics={n_members} is not allowed: "
-                f"{type(self).__name__} is defined with {self.required_n_members} critic(s)"
-            )
-        members = "subnets" if self.critic.q_net.masked else "critics"
-        for name in ("n_updated_members", "n_target_members"):
-            value, public = getattr(self, name), self.argument_names.get(name, name)
-            allowed = f"the critic has {n_members} {members} (use <= {n_members})"
-            check(value is None or value <= n_members, public, value, allowed)
+        check_members(self, n_members, self.critic.q_net.masked)
         # parameter lists for the fused Polyak update (masks are buffers: identical in both, never averaged)
         self._target_params: list[th.Tensor] = list(self.critic_target.parameters())
         self._critic_params: list[th.Tensor] = list(self.critic.parameters())
@@ -402,125 +269,17 @@ class EnsembleSAC(SAC):
         self.skipped_polyak_updates = 0  # and their Polyak updates
         self.actor_update_counts = th.zeros(self.actor.n_members, dtype=th.long, device=self.device)
 
-    @classmethod
-    def load(
-        cls,
-        path: str | pathlib.Path | io.BufferedIOBase,
-        env: GymEnv | None = None,
-        device: th.device | str = "auto",
-        custom_objects: dict[str, Any] | None = None,
-        print_system_info: bool = False,
-        force_reset: bool = True,
-        **kwargs: Any,
-    ) -> "EnsembleSAC":
-        """
-        SB3's ``load``, with a :class:`~sb3_omnet.common.checkpoints.CheckpointError` naming the file and the
-        problem for a truncated, corrupt or foreign file, instead of a zip or pickle traceback. Each keyword argument
-        that changes a saved hyperparameter takes effect in the loaded model or raises a ``ValueError`` naming it and
-        why it cannot (:mod:`sb3_omnet.core.resume`); ``model.loaded_changes`` lists the changes taken.
-        """
-        if isinstance(path, (str, pathlib.Path)):
-            check_model_file(path, required_keys=("policy_delay",))
-        try:
-            if isinstance(path, io.BufferedIOBase):  # read twice: the saved attributes, then the model
-                path = io.BytesIO(path.read())
-            data, _, _ = load_from_zip_file(path, device="cpu", custom_objects=custom_objects)
-            if isinstance(path, io.BytesIO):
-                path.seek(0)
-            assert data is not None
-            for_sb3, after, changes = plan_load(cls, data, kwargs)
-            defaults = {p.name: p.default for p in inspect.signature(EnsembleSAC.__init__).parameters.values()}
-            check_algorithm_args({**defaults, **{key: given for key, (_, given) in changes.items()}})  # the changes only
-            model = super().load(path, env, device, custom_objects, print_system_info, force_reset, **for_sb3)
-        except (zipfile.BadZipFile, EOFError, pickle.UnpicklingError, RuntimeError, KeyError) as error:
-            raise CheckpointError(f"{path}: cannot be loaded ({type(error).__name__}: {error})") from error
-        apply_after(model, after)
-        model.loaded_changes = changes
-        return model
-
-    def load_replay_buffer(self, path: str | pathlib.Path | io.BufferedIOBase, truncate_last_traj: bool = True) -> None:
-        """SB3's ``load_replay_buffer``, with a :class:`~sb3_omnet.common.checkpoints.CheckpointError` for a bad file."""
-        try:
-            super().load_replay_buffer(path, truncate_last_traj)
-        except (EOFError, pickle.UnpicklingError, AttributeError, ValueError, OSError, AssertionError) as error:
-            raise CheckpointError(f"{path}: not a readable replay buffer ({type(error).__name__}: {error})") from error
-        if not isinstance(self.replay_buffer, ReplayBuffer):
-            raise CheckpointError(f"{path}: holds a {type(self.replay_buffer).__name__}, not a replay buffer")
-
-    def learn(
-        self,
-        total_timesteps: int,
-        callback: MaybeCallback = None,
-        log_interval: int = 4,
-        tb_log_name: str | None = None,
-        reset_num_timesteps: bool = True,
-        progress_bar: bool = False,
-    ) -> "EnsembleSAC":
-        """SB3's ``learn``; the TensorBoard run is named after the algorithm (``OMNetSAC_1``, not SAC's ``SAC_1``)."""
-        name = type(self).__name__ if tb_log_name is None else tb_log_name
-        return super().learn(total_timesteps, callback, log_interval, name, reset_num_timesteps, progress_bar)
-
-    def _init_callback(self, callback: MaybeCallback, progress_bar: bool = False) -> BaseCallback:
-        # the TensorBoard dashboard for every run that logs to TensorBoard, not only the command line's
-        callbacks = callback_list(callback)
-        if not any(isinstance(c, TensorBoardLayoutCallback) for c in callbacks):
-            callbacks.append(TensorBoardLayoutCallback())
-        return super()._init_callback(callbacks, progress_bar)
-
-    def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "_target_params", "_critic_params", "_batch_norm_stats",
-                "_batch_norm_stats_target", "loaded_changes"]  # fmt: skip
-
-    def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
-        state_dicts, variables = super()._get_torch_save_params()
-        return state_dicts, [*variables, "critic_update_counts", "actor_update_counts"]
-
     def _sample_batches(self, gradient_steps: int, batch_size: int, actor_batches: int = 0) -> Batches:
-        """
-        Sample the minibatches of all ``gradient_steps`` in one call and one host-to-device copy, and
-        ``actor_batches`` more observation minibatches for the actor (``actor_update="after_critic"``).
-        """
+        """This env step's minibatches, in one call (:func:`~sb3_omnet.core.sampling.sample_batches`)."""
         assert self.replay_buffer is not None
-        data = self.replay_buffer.sample((gradient_steps + actor_batches) * batch_size, env=self._vec_normalize_env)
-        critic_rows = gradient_steps * batch_size
-
-        def split(t: th.Tensor) -> th.Tensor:
-            return t[:critic_rows].view(gradient_steps, batch_size, *t.shape[1:])
-
-        def split_obs(t: th.Tensor) -> th.Tensor:  # as float32, what every forward pass would do (MuJoCo's float64)
-            return split(t.float() if t.dtype == th.float64 else t)
-
-        def actor_rows(t: th.Tensor) -> th.Tensor:
-            rest = t[critic_rows:]
-            return (rest.float() if rest.dtype == th.float64 else rest).view(actor_batches, batch_size, *t.shape[1:])
-
-        discounts = self.gamma if data.discounts is None else split(data.discounts)
-        return Batches(
-            map_observations(split_obs, data.observations),
-            split(data.actions),
-            map_observations(split_obs, data.next_observations),
-            split(data.rewards),
-            split(data.dones),
-            discounts,
-            map_observations(actor_rows, data.observations) if actor_batches else None,
+        return sample_batches(
+            self.replay_buffer, gradient_steps, batch_size, self.gamma, actor_batches, self._vec_normalize_env
         )
 
     def _draw_members(self, gradient_steps: int) -> Draws:
-        """Draw every member index the next ``gradient_steps`` updates use, from the CPU generator, in a few calls."""
-        n = self.critic.n_members
-
-        def subset(k: int | None) -> th.Tensor | None:
-            return None if k is None or k == n else _distinct_indices(gradient_steps, n, k)
-
-        actor_subnets = None
-        if self.actor.has_subnets:
-            actor_subnets = th.randint(self.actor.n_members, (2, gradient_steps, 1))
-        return Draws(
-            subset(self.n_updated_members),
-            subset(self.n_target_members),
-            None if actor_subnets is None else actor_subnets[0],
-            None if actor_subnets is None else actor_subnets[1],
-        )
+        """Every member index this env step's updates use (:func:`~sb3_omnet.core.sampling.draw_members`)."""
+        n_actor = self.actor.n_members if self.actor.has_subnets else None
+        return draw_members(gradient_steps, self.critic.n_members, self.n_updated_members, self.n_target_members, n_actor)
 
     def _resample_infinite_masks(self) -> None:
         """With ``subnets=None``: fresh masks for this gradient step (the target critic uses the critic's)."""
@@ -534,45 +293,21 @@ class EnsembleSAC(SAC):
         else:
             optimizer.step()
 
-    def _skip_nonfinite(self, loss: th.Tensor, step: int, actor_due: bool, target_due: bool) -> bool:
-        """
-        ``on_nonfinite="skip"``: whether to drop gradient step ``step`` because its critic loss is not finite (one
-        device sync per step). A dropped step runs nothing more: not its critic step, not the actor update due at it,
-        not its Polyak update; each is counted (``train/skipped_*``) and the first drop of a run warns, naming them.
-        """
-        if self.on_nonfinite != "skip" or bool(th.isfinite(loss)):
-            return False
-        skipped = ["critic step", *(["actor update"] if actor_due else []), *(["Polyak update"] if target_due else [])]
-        if not self.skipped_updates:
-            warnings.warn(f"{type(self).__name__}: critic loss {float(loss)} at gradient step {self._n_updates + step + 1}: "
-                          f"skipped its {', '.join(skipped)} (on_nonfinite='skip'; counted in train/skipped_*)")  # fmt: skip
-        self.skipped_updates += 1
-        self.skipped_actor_updates += actor_due
-        self.skipped_polyak_updates += target_due
-        return True
-
-    def _actor_update_point(self, due: bool) -> ActorUpdatePoint:
-        """
-        Where in a gradient step its actor update runs, the one place that decides it (``actor_update``): REDQ's order
-        (``"with_critic"``) puts it before the critic's optimizer step, so the actor learns from the critic as it was
-        before this step's update, on the critic's minibatch; DroQ's (``"after_critic"``) after the critic's step and
-        the Polyak update, on a minibatch of its own. ``None``: no actor update at this step (``policy_delay``).
-        """
-        if not due:
-            return None
-        return "before_critic_step" if self.actor_update == "with_critic" else "after_critic_step"
-
     def train(self, gradient_steps: int, batch_size: int = 64) -> None:
         if gradient_steps == 0:  # nothing to train (SB3's learn does not call train then; a direct call may)
             return
         started = time.perf_counter()
         self.policy.set_training_mode(True)
         self._update_learning_rate(self._optimizers())
-        actor_due = [(self._n_updates + step + 1) % self.policy_delay == 0 for step in range(gradient_steps)]
-        target_due = [(self._n_updates + step + 1) % self.target_update_interval == 0 for step in range(gradient_steps)]
-        actor_points = [self._actor_update_point(due) for due in actor_due]
+        # the schedule: gradient step k of the run (from 1) updates the actor when policy_delay divides k, the target when
+        # target_update_interval does; every diagnostics_interval-th actor update also measures the diagnostics
+        numbers = range(self._n_updates + 1, self._n_updates + gradient_steps + 1)
+        actor_due = [k % self.policy_delay == 0 for k in numbers]
+        target_due = [k % self.target_update_interval == 0 for k in numbers]
+        every = self.diagnostics_interval
+        diagnostics_due = [d and every > 0 and (k // self.policy_delay - 1) % every == 0 for d, k in zip(actor_due, numbers)]
         # DroQ's order trains the actor on minibatches of its own (the k-th actor update of this call takes the k-th)
-        own_actor_minibatches = sum(point == "after_critic_step" for point in actor_points)
+        own_actor_minibatches = sum(actor_due) if self.actor_update == "after_critic" else 0
         with phase(REPLAY_SAMPLING):
             batches = self._sample_batches(gradient_steps, batch_size, own_actor_minibatches)
         actor_minibatch = list(itertools.accumulate(actor_due, initial=0))  # step -> index of its actor minibatch
@@ -591,14 +326,15 @@ class EnsembleSAC(SAC):
                 self._resample_infinite_masks()
             if self.use_sde:  # SB3's SAC: one exploration matrix per gradient step, for a' and the actor's actions
                 self.actor.reset_noise()
-            obs, actions = _at(batches.observations, step), batches.actions[step]
+            obs, actions = at_step(batches.observations, step), batches.actions[step]
 
             # TD target: y = r + gamma (1 - done) (min_{j in draw.target} Q'_j(s', a') - alpha log pi(a'|s'))
             with th.no_grad():
                 next_action, alpha_log_pi_next = next_actions.at(step)
                 with phase(TD_TARGET):
-                    next_q = self.critic_target.all_q_values(_at(batches.next_observations, step), next_action, draw.target)
-                    target_q = th.addcmul(batches.rewards[step], bootstrap[step], next_q.min(dim=0).values - alpha_log_pi_next)
+                    next_obs = at_step(batches.next_observations, step)
+                    next_q = self.critic_target.all_q_values(next_obs, next_action, draw.target).min(dim=0).values
+                    target_q = td_target(batches.rewards[step], bootstrap[step], next_q - alpha_log_pi_next)
 
             # critic loss: the sum over the trained members of their MSE (REDQ's loss; OMNet trains one subnet)
             with phase(CRITIC_LOSS):
@@ -612,23 +348,25 @@ class EnsembleSAC(SAC):
             record.critic_steps.append(step)
             record.critic_losses.append(critic_loss.detach())
 
-            if actor_points[step] == "before_critic_step":  # REDQ's order
-                self._actor_update(obs, draw.actor, step, record)
+            if actor_due[step] and self.actor_update == "with_critic":  # REDQ's order
+                self._actor_update(obs, draw.actor, step, record, diagnostics_due[step])
             with phase(CRITIC_STEP):
                 self._optimizer_step(self.critic.optimizer, self.critic.q_net, draw.updated)
             if target_due[step]:
                 with phase(POLYAK):
                     fused_polyak_update(self._critic_params, self._target_params, self.tau)
-            if actor_points[step] == "after_critic_step":  # DroQ's order
+            if actor_due[step] and self.actor_update == "after_critic":  # DroQ's order
                 assert batches.actor_observations is not None
-                self._actor_update(_at(batches.actor_observations, actor_minibatch[step]), draw.actor, step, record)
+                actor_obs = at_step(batches.actor_observations, actor_minibatch[step])
+                self._actor_update(actor_obs, draw.actor, step, record, diagnostics_due[step])
             # batch-norm running statistics (a features extractor's) copied (tau = 1) as SB3's SAC does, at the end of
             # the step: after every forward pass of the critic in training mode, the actor's in DroQ's order included
             if target_due[step] and self._batch_norm_stats:
                 with phase(POLYAK):
                     fused_polyak_update(self._batch_norm_stats, self._batch_norm_stats_target, 1.0)
 
-        self._count_updates(draws, record)
+        count_updates(self.critic_update_counts, draws.updated, record.critic_steps)
+        count_updates(self.actor_update_counts, draws.actor, record.actor_steps)
         self._n_updates += gradient_steps
         with phase(LOGGING):
             self._log_train(record)  # synchronises: the time below includes the device's work
@@ -650,52 +388,21 @@ class EnsembleSAC(SAC):
         self.policy.reset_parameters()
         optimizers = [self.actor.optimizer, self.critic.optimizer]
         if self.ent_coef_optimizer is not None and self.log_ent_coef is not None:
-            initial = float(str(self.ent_coef).split("_")[1]) if "_" in str(self.ent_coef) else 1.0
+            assert self._initial_log_ent_coef is not None
             with th.no_grad():
-                self.log_ent_coef.fill_(float(np.log(initial)))
+                self.log_ent_coef.copy_(self._initial_log_ent_coef)
             optimizers.append(self.ent_coef_optimizer)
         for optimizer in optimizers:
             optimizer.state.clear()
-
-    def resume_episodes(self) -> bool:
-        """
-        Prepare to continue a run loaded from a checkpoint: the envs start new episodes and every random generator
-        is set back to its state at the checkpoint. At an episode boundary, the sub-envs' generators are first set
-        to their state before the last step, so the new episodes start as they did in the original run, and
-        training continues exactly as the uninterrupted run (CPU, ``DummyVecEnv``, ``train_freq=1``).
-
-        :return: whether the continuation is exact (the checkpoint was at an episode boundary)
-        """
-        state, self._resume_state = self._resume_state, None
-        exact = state is not None and state["episode_boundary"] and state["envs_before_last_step"] is not None
-        assert self.env is not None
-        self._last_obs = restart_episodes(self.env, state["envs_before_last_step"] if exact else None)  # type: ignore[index]
-        self._last_episode_starts = np.ones((self.env.num_envs,), dtype=bool)
-        if state is not None:
-            restore_rng_states(state["rng"], self.action_space)
-        return exact
-
-    def _stop_on_nonfinite(self, quantity: str, value: float) -> None:
-        """Save the model and the replay buffer (atomically), then raise :class:`NonFiniteError` naming what failed."""
-        folder = pathlib.Path(self.logger.get_dir() or ".")
-        folder.mkdir(parents=True, exist_ok=True)
-        model_path = folder / f"nonfinite_model_{self.num_timesteps}_steps.zip"
-        buffer_path = folder / f"nonfinite_replay_buffer_{self.num_timesteps}_steps.pkl"
-        atomic_write(self.save_replay_buffer, buffer_path)
-        atomic_write(self.save, model_path)
-        raise NonFiniteError(
-            f"{type(self).__name__}: the {quantity} became {value} at env step {self.num_timesteps} "
-            f"(within the gradient steps up to {self._n_updates}); model saved to "
-            f"{model_path}, replay buffer to {buffer_path}. Resume from your last checkpoint with that buffer, or "
-            "pass on_nonfinite='skip' to drop such updates"
-        )
 
     def _ent_coef(self) -> th.Tensor:
         if self.log_ent_coef is not None:
             return th.exp(self.log_ent_coef.detach())
         return self.ent_coef_tensor
 
-    def _actor_update(self, obs: PyTorchObs, subnet: list[int] | None, step: int, record: TrainRecord) -> None:
+    def _actor_update(
+        self, obs: PyTorchObs, subnet: list[int] | None, step: int, record: TrainRecord, diagnostics: bool = False
+    ) -> None:
         """
         Actor loss ``mean(alpha log pi(a|s) - reduce_k Q_k(s, a))`` over ALL critic members in one pass, with the
         critic's parameters detached (no gradient into the critic), its backward, the entropy coefficient's step, then
@@ -704,7 +411,8 @@ class EnsembleSAC(SAC):
         and, every ``diagnostics_interval`` actor updates, the members' action-gradient statistics and the stall
         readouts (:func:`~sb3_omnet.core.diagnostics.readouts`).
 
-        :param step: the gradient step within this ``train`` call (decides whether the diagnostics are due)
+        :param step: the gradient step within this ``train`` call
+        :param diagnostics: whether this update also measures the diagnostics (every ``diagnostics_interval``-th)
         """
         with phase(ACTOR_UPDATE):
             ent_coef = self._ent_coef()
@@ -725,8 +433,7 @@ class EnsembleSAC(SAC):
                 stats["ent_coef_loss"] = ent_coef_loss.detach()
             if q_pi.shape[0] > 1:
                 stats["q_std"] = q_pi.detach().std(dim=0).mean()
-            actor_update_index = (self._n_updates + step + 1) // self.policy_delay - 1
-            if self.diagnostics_interval and actor_update_index % self.diagnostics_interval == 0:
+            if diagnostics:
                 stats.update(action_gradient_stats(self.critic, obs, actions_pi, self.actor_q_reduction))
                 stats.update(readouts(self.critic, self.actor, obs, actions_pi, self.actor_q_reduction))
         with phase(ACTOR_STEP):
@@ -734,128 +441,21 @@ class EnsembleSAC(SAC):
         record.actor_steps.append(step)
         record.actor_stats.append({f"train/{key}": value for key, value in stats.items()})
 
-    def _count_updates(self, draws: Draws, record: TrainRecord) -> None:
-        """Add this env step's trained members to the update counters (steps skipped as non-finite excluded)."""
-        for counts, members, steps in (
-            (self.critic_update_counts, draws.updated, record.critic_steps),
-            (self.actor_update_counts, draws.actor, record.actor_steps),
-        ):
-            if not steps:
-                continue
-            if members is None:
-                counts += len(steps)
-                continue
-            if len(steps) < members.shape[0]:
-                members = members[th.as_tensor(steps)]
-            counts += th.bincount(members.flatten(), minlength=len(counts)).to(counts.device)
-
     def _log_train(self, record: TrainRecord) -> None:
-        """
-        Log the env step's statistics with ONE device-to-host copy, and stop on a non-finite loss. Each actor
-        statistic is the mean over the actor updates that computed it.
-        """
-        nan = th.full((), float("nan"), device=self.device)
-        scalars = {
-            "train/critic_loss": th.stack(record.critic_losses).mean() if record.critic_losses else nan,
-            "train/ent_coef": self._ent_coef().view(()).float(),
-        }
-        for key in dict.fromkeys(key for stats in record.actor_stats for key in stats):
-            scalars[key] = th.stack([stats[key] for stats in record.actor_stats if key in stats]).mean()
-        parts = [th.stack(list(scalars.values())), self.critic_update_counts.float(), self.actor_update_counts.float()]
-        values = th.cat(parts).cpu().tolist()
-        logged = dict(zip(scalars, values))
-        counts = values[len(scalars) :]
-        critic_counts, actor_counts = counts[: self.critic.n_members], counts[self.critic.n_members :]
-        if self.on_nonfinite == "raise":
-            checked = {"critic_loss": "critic loss", "ent_coef": "entropy coefficient", "actor_loss": "actor loss"}
-            for key, quantity in checked.items():
-                value = logged.get(f"train/{key}", 0.0)
-                if not np.isfinite(value):
-                    self._stop_on_nonfinite(quantity, value)
-        if self.skipped_updates:
-            self.logger.record("train/skipped_updates", self.skipped_updates)
-            self.logger.record("train/skipped_actor_updates", self.skipped_actor_updates)
-            self.logger.record("train/skipped_polyak_updates", self.skipped_polyak_updates)
-        self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
-        for key, value in logged.items():
-            self.logger.record(key, value)
-        if isinstance(self.target_entropy, float) and self.ent_coef_optimizer is not None:
-            self.logger.record("train/target_entropy", self.target_entropy)
-        if self.n_updated_members is not None and self.n_updated_members < self.critic.n_members:
-            group = "subnets" if self.critic.q_net.masked else "members"  # OMNet's subnets, or separate critics
-            for k, count in enumerate(critic_counts):
-                self.logger.record(f"{group}/critic_updates_{k}", count)
-        if self.actor.has_subnets:
-            for k, count in enumerate(actor_counts):
-                self.logger.record(f"subnets/actor_updates_{k}", count)
-
-
-def check_spaces(algorithm: str, observation_space: spaces.Space, action_space: spaces.Space) -> None:
-    """Raise ``ValueError`` naming the space an ensemble SAC algorithm cannot use, and what it needs."""
-    if not isinstance(action_space, spaces.Box):
-        raise ValueError(f"action_space={action_space} is not supported by {algorithm}: it needs a gymnasium Box space")
-    try:
-        check_observation_space(observation_space)
-    except ValueError as error:
-        raise ValueError(f"{error} (by {algorithm})") from None
-    if not (np.all(np.isfinite(action_space.low)) and np.all(np.isfinite(action_space.high))):
-        raise ValueError(f"action_space={action_space} is not supported by {algorithm}: SAC needs finite action bounds")
-
-
-class NonFiniteError(RuntimeError):
-    """Training produced a NaN or infinite loss; the model and replay buffer were saved first."""
-
-
-def check_algorithm_args(args: dict[str, Any]) -> None:
-    """Raise ``ValueError`` naming the first constructor argument of :class:`EnsembleSAC` that is out of range."""
-    lr = args["learning_rate"]
-    check(callable(lr) or (_is_number(lr) and lr > 0), "learning_rate", lr, "use a number > 0 or a schedule")
-    for name in ("buffer_size", "batch_size", "policy_delay", "target_update_interval"):
-        check_int(name, args[name])
-    check_int("learning_starts", args["learning_starts"], low=0)
-    gs = args["gradient_steps"]
-    check(is_int(gs) and gs >= -1, "gradient_steps", gs, "use an int >= 0, or -1 (one per env step collected)")
-    tau = args["tau"]
-    check(_is_number(tau) and 0 <= tau <= 1, "tau", tau, "use a number with 0 <= tau <= 1 (0: a fixed target, as in SB3)")
-    check(_is_number(args["gamma"]) and 0 <= args["gamma"] <= 1, "gamma", args["gamma"], "use a number with 0 <= gamma <= 1")
-    for name in ("n_updated_members", "n_target_members"):
-        value = args[name]
-        check(value is None or (is_int(value) and value >= 1), name, value, "use an int >= 1, or None for all members")
-    reduction = args["actor_q_reduction"]
-    check(reduction in ("mean", "min"), "actor_q_reduction", reduction, "use 'mean' or 'min'")
-    order = args["actor_update"]
-    check(order in ("with_critic", "after_critic"), "actor_update", order, "use 'with_critic' or 'after_critic'")
-    interval = args["diagnostics_interval"]
-    check(is_int(interval) and interval >= 0, "diagnostics_interval", interval, "use an int >= 0 (0: never)")
-    check(isinstance(args["masked_updates"], bool), "masked_updates", args["masked_updates"], "use True or False")
-    check(args["on_nonfinite"] in ("raise", "skip"), "on_nonfinite", args["on_nonfinite"], "use 'raise' or 'skip'")
-    check(isinstance(args["check_env_nan"], bool), "check_env_nan", args["check_env_nan"], "use True or False")
-    ent = args["ent_coef"]
-    check(_valid_ent_coef(ent), "ent_coef", ent, "use 'auto', 'auto_<initial value > 0>' or a number >= 0")
-    policy_kwargs = args["policy_kwargs"]
-    check(policy_kwargs is None or isinstance(policy_kwargs, dict), "policy_kwargs", policy_kwargs, "use a dict or None")
-    check(isinstance(args["use_sde"], bool), "use_sde", args["use_sde"], "use True or False")
-    sde = (policy_kwargs or {}).get("use_sde", args["use_sde"])  # SB3's algorithms set it from their own use_sde
-    check(sde == args["use_sde"], "policy_kwargs use_sde", sde, f"pass use_sde to the algorithm (it has {args['use_sde']})")
-    freq = args["sde_sample_freq"]
-    check(is_int(freq) and freq >= -1, "sde_sample_freq", freq, "use an int >= 1, or -1 or 0 (once per rollout)")
-    check(isinstance(args["use_sde_at_warmup"], bool), "use_sde_at_warmup", args["use_sde_at_warmup"], "use True or False")
-    target = args["target_entropy"]
-    check(target == "auto" or _is_number(target), "target_entropy", target, "use 'auto' or a number")
-
-
-def _is_number(value: Any) -> bool:
-    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool) and np.isfinite(value)
-
-
-def _valid_ent_coef(value: Any) -> bool:
-    if isinstance(value, str):
-        if value == "auto":
-            return True
-        if not value.startswith("auto_"):
-            return False
-        try:
-            return float(value[5:]) > 0
-        except ValueError:
-            return False
-    return _is_number(value) and value >= 0
+        """Log the env step's statistics (one device-to-host copy), stopping first on a non-finite loss."""
+        logged, critic_counts, actor_counts = fetch_scalars(
+            record, self._ent_coef(), self.critic_update_counts, self.actor_update_counts
+        )
+        self._check_finite(logged)
+        some_members = self.n_updated_members is not None and self.n_updated_members < self.critic.n_members
+        learned = isinstance(self.target_entropy, float) and self.ent_coef_optimizer is not None
+        write_logs(
+            self.logger,
+            logged,
+            self._n_updates,
+            (self.skipped_updates, self.skipped_actor_updates, self.skipped_polyak_updates),
+            self.target_entropy if learned else None,  # type: ignore[arg-type]
+            critic_counts if some_members else None,
+            "subnets" if self.critic.q_net.masked else "members",  # OMNet's subnets, or separate critics
+            actor_counts if self.actor.has_subnets else None,
+        )

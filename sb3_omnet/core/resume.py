@@ -141,8 +141,9 @@ def set_ent_coef(model: Any, value: str | float) -> None:
         initial = float(value.split("_")[1]) if "_" in value else 1.0
         model.log_ent_coef = th.log(th.ones(1, device=model.device) * initial).requires_grad_(True)
         model.ent_coef_optimizer = th.optim.Adam([model.log_ent_coef], lr=model.lr_schedule(1))
+        model._initial_log_ent_coef = model.log_ent_coef.detach().clone()  # where reset_networks starts it again
     else:
-        model.log_ent_coef, model.ent_coef_optimizer = None, None
+        model.log_ent_coef, model.ent_coef_optimizer, model._initial_log_ent_coef = None, None, None
         model.ent_coef_tensor = th.tensor(float(value), device=model.device)
 
 

@@ -137,7 +137,7 @@ class OMNetSAC(EnsembleSAC):
     def load(cls, *args: Any, **kwargs: Any) -> "OMNetSAC":
         model = super().load(*args, **kwargs)
         model.actor.__dict__.pop("subnet", None)  # 0.1.0's name of acting.rollout, which the load has filled
-        return model  # type: ignore[return-value]
+        return model
 
     def resume_episodes(self) -> bool:
         exact = super().resume_episodes()

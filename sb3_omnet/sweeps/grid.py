@@ -119,7 +119,7 @@ def _seeds(value: Any) -> list[int]:
 
 def _hyperparams(algo: str, env: str, settings: dict[str, Any]) -> tuple[str, ...]:
     """Render settings as ``-params`` entries, policy kwargs merged into the preset ones of (algo, env)."""
-    from sb3_omnet.zoo import accepted_hyperparameters
+    from sb3_omnet.zoo.algos import accepted_hyperparameters
 
     allowed = accepted_hyperparameters(algo)
     policy_kwargs: dict[str, Any] = {}

@@ -129,7 +129,7 @@ def run_trial(trial: Trial, folder: str | Path, threads: int = 1, device: str = 
 
 
 def _run_locked(trial: Trial, folder: Path, run: Path, threads: int, device: str) -> dict[str, Any]:
-    from sb3_omnet.zoo_commands import train
+    from sb3_omnet.zoo.scripts import train
 
     if trial_state(folder, trial) == "done":
         return read_state(run)

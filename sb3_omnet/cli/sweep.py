@@ -1,52 +1,11 @@
-"""
-``sb3-omnet``: the command line. ``train``, ``enjoy``, ``record-video``, ``push-to-hub`` and ``load-from-hub`` are
-rl_zoo3's own commands with this package's algorithms registered and its hyperparameter files as the default
-configuration::
-
-    sb3-omnet train --algo omnet --env Hopper-v4 --seed 0 -tb runs --eval-freq 5000 --save-freq 10000
-    sb3-omnet train --algo omnet --env Hopper-v4 --resume logs/omnet/Hopper-v4_1/rl_model_100000_steps.zip
-    sb3-omnet train --algo omnet --env Hopper-v4 --run-folder runs/omnet-seed0   # this exact run folder
-    sb3-omnet enjoy --algo omnet --env Hopper-v4 -f logs --exp-id 1
-    sb3-omnet record-video --algo omnet --env Hopper-v4 -f logs --exp-id 1 -n 1000
-    sb3-omnet push-to-hub --algo omnet --env Hopper-v4 -f logs --exp-id 1 -orga ORGANIZATION
-    sb3-omnet load-from-hub --algo omnet --env Hopper-v4 -f logs -orga ORGANIZATION
-
-``sweep`` runs a grid of such trainings on Ray (an embedded local Ray, or a cluster with ``--address``);
-``sweep-status`` shows how far a sweep got::
-
-    sb3-omnet sweep main -f sweeps/main                      # a grid shipped with the package (sb3_omnet/grids)
-    sb3-omnet sweep --algos omnet sac20 --envs Hopper-v4 --seeds 0 1 -n 30000 --axis policy_kwargs.sparsity=0.3,0.7
-    sb3-omnet sweep-status sweeps/main
-
-``plot``, ``maze-visitation`` and ``trajectories`` draw the paper's figures from run folders (PNG and PDF, with the
-numbers behind them in markdown and JSON)::
-
-    sb3-omnet plot sweeps/main -o figures/main
-    sb3-omnet maze-visitation sweeps/maze -o figures/maze --steps 100 500 1000
-    sb3-omnet trajectories sweeps/maze/omnet/omnet/PointMaze2D-v0_1 -o figures/maze
-
-``run-cost`` reads what a run cost, in minutes per 1000 env steps after its warm-up, from its ``monitor.csv``::
-
-    sb3-omnet run-cost runs/omnet-seed0 runs/sac20-seed0
-
-Errors in what is asked (unknown algorithm or env, malformed hyperparameter file, a hyperparameter the
-algorithm does not accept, a bad value) print one line and exit with code 2.
-"""
+"""``sb3-omnet sweep`` and ``sb3-omnet sweep-status``: a grid of trainings run on Ray, and how far it got."""
 
 import argparse
-import importlib.util
-import sys
-from collections.abc import Sequence
 from pathlib import Path
 
 import yaml
 
-from sb3_omnet.zoo_commands import EXTRAS, NEEDS, enjoy, fail, load_from_hub, missing_extra, push_to_hub, record_video, train
-
-COMMANDS = (
-    "train", "enjoy", "record-video", "push-to-hub", "load-from-hub", "sweep", "sweep-status", "plot", "maze-visitation",
-    "trajectories", "diagnose", "value-bias", "run-cost",
-)  # fmt: skip
+from sb3_omnet.common.usage import fail
 
 
 def _sweep_parser() -> argparse.ArgumentParser:
@@ -182,34 +141,3 @@ def sweep_status(argv: list[str]) -> None:
     walls = [float(read_state(Path(run)).get("wall_s", 0.0)) for run in by_state["done"]]
     if walls:
         print(f"training time of the finished trials: {sum(walls) / 3600:.2f} h in all, {max(walls) / 60:.1f} min the longest")
-
-
-def main(argv: Sequence[str] | None = None) -> None:
-    """Entry point of ``sb3-omnet`` and ``python -m sb3_omnet``."""
-    argv = list(sys.argv[1:] if argv is None else argv)
-    if not argv or argv[0] in ("-h", "--help"):
-        print(__doc__)
-        print(f"commands: {', '.join(COMMANDS)}; 'sb3-omnet COMMAND --help' lists a command's options")
-        raise SystemExit(0 if argv else 2)
-    command, rest = argv[0], argv[1:]
-    from sb3_omnet.analysis import commands
-
-    handlers = {"train": train, "enjoy": enjoy, "record-video": record_video, "push-to-hub": push_to_hub,
-                "load-from-hub": load_from_hub, "sweep": sweep, "sweep-status": sweep_status,
-                "plot": commands.plot, "maze-visitation": commands.maze_visitation,
-                "trajectories": commands.trajectories, "diagnose": commands.diagnose,
-                "value-bias": commands.value_bias, "run-cost": commands.run_cost}  # fmt: skip
-    if command not in handlers:
-        fail(command, f"unknown command (allowed: {', '.join(COMMANDS)})")
-    for module in NEEDS.get(command, ()):
-        if importlib.util.find_spec(module) is None:
-            missing_extra(command, module)
-    try:
-        handlers[command](rest)
-    except commands.CommandError as error:
-        fail(command, str(error))
-    except ModuleNotFoundError as error:  # an optional package imported on the way
-        top = (error.name or "").partition(".")[0]
-        if top not in EXTRAS:
-            raise
-        missing_extra(command, top)

@@ -1,0 +1,701 @@
+"""
+``sb3-omnet plot``, ``sb3-omnet maze-visitation`` and ``sb3-omnet trajectories``: the paper's figures and the
+numbers behind them from run folders. Each writes PNG and PDF figures, a markdown summary and a JSON file.
+"""
+
+import argparse
+import json
+import os
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sb3_omnet.analysis.runs import Run, find_runs, group_runs, is_run_folder, read_run_folder, until
+from sb3_omnet.analysis.summaries import RETURNS_TITLE, rebuild_runs
+from sb3_omnet.common.usage import CommandError
+
+
+def _runs(folders: str | list[str], labels: list[str] | None, env: str | None = None) -> list[Run]:
+    """The runs of each input: a folder of runs, one ``train --run-folder`` run, or a ``summary.md`` to rebuild."""
+    runs: list[Run] = []
+    for folder in [folders] if isinstance(folders, str) else folders:
+        try:
+            if Path(folder).is_file():
+                runs += rebuild_runs(folder)
+            else:
+                runs += [read_run_folder(folder)] if is_run_folder(folder) else find_runs(folder)
+        except ValueError as error:
+            raise CommandError(str(error)) from None
+    _reject_repeated_runs(runs)
+    named = ", ".join(folders) if isinstance(folders, list) else folders
+    if labels:
+        unknown = sorted(set(labels) - {r.label for r in runs})
+        if unknown:
+            raise CommandError(f"no runs labelled {unknown} in {named} (found: {sorted({r.label for r in runs})})")
+        runs = [r for r in runs if r.label in labels]
+    if env is not None:
+        runs = [r for r in runs if r.env == env]
+        if not runs:
+            raise CommandError(f"{named}: no {env} runs")
+    return sorted(runs, key=lambda r: (r.label, r.env, r.seed, str(r.path)))
+
+
+def _reject_repeated_runs(runs: list[Run]) -> None:
+    """
+    A run folder given beside a summary that already holds it would count twice. A summary keeps no seed, so a
+    repeat is recognised by its returns: same label and env, and every evaluation's mean within the table's
+    rounding (0.05) of one of the summary's seed columns.
+    """
+    rebuilt = [r for r in runs if r.path.is_file()]
+    for run in runs:
+        if run.path.is_file():
+            continue
+        for earlier in rebuilt:
+            if (earlier.label, earlier.env) != (run.label, run.env) or not np.array_equal(earlier.timesteps, run.timesteps):
+                continue
+            if np.allclose(earlier.mean_returns, run.mean_returns, rtol=0, atol=0.051):
+                raise CommandError(
+                    f"{run.path} is already in {earlier.path} ({run.label} on {run.env}, its seed column {earlier.seed}): "
+                    "give each run once"
+                )
+
+
+def shown(path: str | Path, out: Path) -> str:
+    """
+    A path as the files written into ``out`` name it: as given when relative, relative to ``out`` when absolute, so
+    that a results folder committed or sent elsewhere names no machine's absolute path.
+
+    :param path: a path from the command line, or found under one
+    :param out: the output folder
+    """
+    path = Path(path)
+    return os.path.relpath(path, out.absolute()) if path.is_absolute() else str(path)
+
+
+def _write(out: Path, name: str, markdown: str, data: dict[str, Any]) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    (out / f"{name}.md").write_text(markdown + "\n")
+    (out / f"{name}.json").write_text(json.dumps(data, indent=1, default=float) + "\n")
+
+
+def _per_run_scores(groups: dict, curves: dict, last_steps: int, out: Path) -> tuple[str, list[dict[str, Any]]]:
+    """
+    Each run's window score (its mean evaluation return over the last ``last_steps`` env steps, as the verdicts score
+    it) and its mean |normalized value bias| over the checkpoints kept, unrounded in the data and to 4 significant
+    digits in the table, so that a sentence quoting them needs no average of rounded cells.
+
+    :param curves: :func:`sb3_omnet.analysis.figures.value_bias_curves` of the same runs
+    :return: the markdown table and its rows
+    """
+    from sb3_omnet.analysis.runs import load_value_bias, seed_scores
+    from sb3_omnet.analysis.summaries import PER_RUN_TITLE
+
+    rows: list[dict[str, Any]] = []
+    for (label, env), group in sorted(groups.items()):
+        scores = seed_scores(group, last_steps)
+        measured = [run for run in group if load_value_bias(run) is not None]
+        bias = {}
+        if (label, env) in curves and len(measured) == len(curves[(label, env)][1]):
+            bias = {id(run): float(np.nanmean(np.abs(row))) for run, row in zip(measured, curves[(label, env)][1])}
+        for run, score in zip(group, scores):
+            rows.append({"label": label, "env": env, "run": shown(run.path, out), "seed": run.seed,
+                         "score": float(score), "mean_abs_bias": bias.get(id(run))})  # fmt: skip
+    lines = [
+        f"{PER_RUN_TITLE} the window score (mean evaluation return over the last {last_steps} env steps, as the verdicts "
+        "score it) and the mean |normalized value bias| over the value-bias checkpoints kept:",
+        "",
+        "| label | env | seed | run | window score | mean \\|bias\\| |",
+        "|---|---|---|---|---|---|",
+    ]
+    for row in rows:
+        cell = "" if row["mean_abs_bias"] is None else f"{row['mean_abs_bias']:.4g}"
+        lines.append(f"| {row['label']} | {row['env']} | {row['seed']} | {row['run']} | {row['score']:.6g} | {cell} |")
+    return "\n".join(lines), rows
+
+
+def plot(argv: list[str]) -> None:
+    """``sb3-omnet plot RUNS -o OUT``: learning curves, normalized scores, FLOPs scatter, value bias."""
+    from sb3_omnet.analysis import figures, reference
+    from sb3_omnet.analysis.flops import flops_of_preset, flops_of_saved_model
+
+    parser = argparse.ArgumentParser(prog="sb3-omnet plot", description="The paper's result figures from run folders.")
+    parser.add_argument("folders", nargs="+", metavar="RUNS",
+                        help="folders of runs (sb3-omnet train -f, a sweep folder), single runs (sb3-omnet train "
+                             "--run-folder: labelled by their folder's name without -s<seed>), or summary.md files of an "
+                             "earlier sb3-omnet plot whose runs are gone (rebuilt from its per-seed tables)")  # fmt: skip
+    parser.add_argument("-o", "--out", default=None, help="output folder (default: <first folder>/figures)")
+    parser.add_argument("--labels", nargs="+", help="only these labels (default: all)")
+    parser.add_argument("--last-steps", type=int, default=50_000, help="window of the normalized score (paper: 50K)")
+    parser.add_argument("--steps", nargs="+", type=int, help="env steps of the returns table (default: all)")
+    parser.add_argument("--no-flops", action="store_true", help="skip the FLOPs count and scatter")
+    parser.add_argument("-max", "--max-timesteps", type=int, default=None,
+                        help="drop the evaluations after this env step (runs of different budgets; default: all)")  # fmt: skip
+    parser.add_argument("--bias-from", type=int, default=None, metavar="STEP",
+                        help="drop the value-bias measurements before this env step, from its tables, figure and "
+                             "statistics (e.g. those taken before the first gradient step; default: keep all)")  # fmt: skip
+    parser.add_argument("--of", metavar="LABEL",
+                        help="the label whose probability of improvement over each other label is estimated, returns and "
+                             "value bias (default: the first label whose algorithm is omnet)")  # fmt: skip
+    parser.add_argument("--published", nargs="+", metavar="ENV=RETURN",
+                        help="published average returns to judge each label against by docs/RESULTS.md's published-number "
+                             "rule (e.g. Hopper-v4=3517): its seeds' mean over the last --published-steps, Student's t "
+                             "interval, reached at >= 0.9 of the number")  # fmt: skip
+    parser.add_argument("--published-steps", type=int, default=15000,
+                        help="window of the published-number rule, ending at --published-at (default 15000: 115K-125K of "
+                             "125K, every 5K)")  # fmt: skip
+    parser.add_argument("--published-at", type=int, default=125_000,
+                        help="env step of the published numbers (default 125000: REDQ's Hopper budget); a label with a "
+                             "run whose evaluations end before it gets no score and no verdict")  # fmt: skip
+    parser.add_argument("--verdicts", action="store_true",
+                        help="also the verdict rule's inputs and verdicts (docs/RESULTS.md, How verdicts are decided): each "
+                             "probability with each task left out in turn, the one-task Mann-Whitney p-values")  # fmt: skip
+    args = parser.parse_args(argv)
+    if args.last_steps < 1:
+        raise CommandError(f"--last-steps {args.last_steps}: must be >= 1")
+    if args.max_timesteps is not None and args.max_timesteps < 1:
+        raise CommandError(f"--max-timesteps {args.max_timesteps}: must be >= 1")
+    if args.bias_from is not None and args.bias_from < 0:
+        raise CommandError(f"--bias-from {args.bias_from}: must be >= 0")
+    published = _published_numbers(args.published or [])
+    if args.published_steps < 1:
+        raise CommandError(f"--published-steps {args.published_steps}: must be >= 1")
+    if args.published_at < 1:
+        raise CommandError(f"--published-at {args.published_at}: must be >= 1")
+    if args.out is None and Path(args.folders[0]).is_file():
+        raise CommandError(f"{args.folders[0]} is a file: give the output folder with -o")
+    found = runs = _runs(args.folders, args.labels)
+    if args.of is not None and args.of not in {run.label for run in runs}:
+        raise CommandError(f"--of {args.of}: no such label; the labels are {', '.join(sorted({r.label for r in runs}))}")
+    if args.max_timesteps is not None:
+        runs = until(found, args.max_timesteps)
+        if not runs:
+            raise CommandError(
+                f"{', '.join(args.folders)}: no run has an evaluation at or before env step {args.max_timesteps}"
+            )
+    out = Path(args.out or Path(args.folders[0]) / "figures")
+    groups = group_runs(runs)
+    written = figures.plot_learning_curves(groups, out, published)
+    table = figures.normalized_scores(groups, args.last_steps)
+    curves = figures.plot_normalized_curves(groups, out, args.last_steps)
+    written += curves or []
+    flops: dict[str, float] = {}
+    if not args.no_flops:  # each label's FLOPs per iteration relative to REDQ's on the same env, averaged over envs
+        counted: dict[tuple[str, str], float] = {}
+        ratios: dict[str, list[float]] = {}
+        for (label, env), group in groups.items():
+            # the first seed that kept a model; runs rebuilt from a committed summary have none, but keep its ratio
+            saved = next(((run, model) for run in group if (model := _model_file(run)) is not None), None)
+            if saved is not None:
+                counted[(label, env)] = flops_of_saved_model(saved[1], saved[0].algo)
+            elif group[0].flops_vs_redq is not None:
+                ratios.setdefault(label, []).append(group[0].flops_vs_redq)
+        redq: dict[str, float] = {}  # REDQ as run here (its first label), else REDQ with the paper's settings
+        for (label, env), value in counted.items():
+            if groups[(label, env)][0].algo == "redq":
+                redq.setdefault(env, value)
+        for env in {env for _, env in counted} - set(redq):
+            redq[env] = flops_of_preset("redq", env)
+        for (label, env), value in counted.items():
+            ratios.setdefault(label, []).append(value / redq[env])
+        flops = {label: float(np.mean(values)) for label, values in ratios.items()}
+        if flops and all(np.isfinite(table[label]["mean"]) for label in flops):
+            written += figures.plot_flops_scatter(table, flops, out)
+    bias_curves = figures.value_bias_curves(runs, args.max_timesteps, min_timesteps=args.bias_from)
+    written += figures.plot_value_bias(bias_curves, out) or []
+    envs = sorted({env for _, env in groups})
+    best = {env: max(entry["raw"][env] for entry in table.values() if env in entry["raw"]) for env in envs}
+    paper_scale = None if any(b <= 0 for b in best.values()) else {env: (0.0, b) for env, b in best.items()}
+    paper_name = "the paper's scale (1: the best label's average)"
+    stats = _rliable_statistics(groups, runs, args.last_steps, paper_scale, paper_name, "a best average return <= 0", args.of,
+                                verdicts=args.verdicts)  # fmt: skip
+    fixed_name = f"a fixed scale {reference.FIXED_SCALE}"
+    fixed = _rliable_statistics(groups, runs, args.last_steps, reference.fixed_scale(envs), fixed_name,
+                                "an env without a reference", args.of, improvements=False)  # fmt: skip
+    for entry, suffix in ((stats, ""), (fixed, "_fixed")):
+        if not isinstance(entry, str):
+            written += figures.plot_statistics(entry["aggregates"], {k: np.array(v) for k, v in entry["profiles"].items()},
+                                               np.array(entry["taus"]), entry["improvements"], entry["of"], out,
+                                               suffix=suffix, scale=entry["scale"])  # fmt: skip
+    against_published = _published_verdicts(groups, published, args.published_steps, args.published_at)
+    raw_bias = figures.value_bias_curves(runs, args.max_timesteps, key="mean", min_timesteps=args.bias_from)
+    bias_improvements = _value_bias_statistics(bias_curves, runs, args.of, args.verdicts, args.bias_from)
+    # summary.md, section by section in this order (an empty section is left out); rebuild_runs reads its tables back
+    sections = {
+        "runs": f"Runs: {', '.join(shown(folder, out) for folder in args.folders)} ({len(runs)} runs)"
+        + _budget_line(found, args.max_timesteps),
+        "scores": figures.scores_markdown(table, args.last_steps, flops or None),
+        "published": _published_markdown(against_published, args.published_steps, args.published_at)
+        if against_published
+        else "",
+        "rliable": _statistics_markdown(stats),
+        "rliable_fixed_scale": _statistics_markdown(fixed),
+        "returns": f"{RETURNS_TITLE}:\n\n{figures.returns_markdown(groups, args.steps)}",
+        "value_bias": figures.value_bias_markdown(bias_curves, raw_bias),
+        "value_bias_improvements": bias_improvements.pop("markdown", ""),
+    }
+    per_run, per_run_rows = _per_run_scores(groups, bias_curves, args.last_steps, out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "per_run.md").write_text(per_run + "\n")  # beside summary.md, which a rebuild from its tables reproduces
+    markdown = "\n\n".join(part for part in sections.values() if part)
+    if curves is None:
+        markdown += "\n\nThe normalized score is not defined here (a best average return <= 0): no normalized-score curves."
+    data = {"normalized_scores": table, "flops_vs_redq": flops, "rliable": None if isinstance(stats, str) else stats,
+            "rliable_fixed_scale": None if isinstance(fixed, str) else fixed,
+            "value_bias_improvements": bias_improvements or None, "published": against_published or None,
+            "runs": [shown(r.path, out) for r in runs], "per_run": per_run_rows}  # fmt: skip
+    _write(out, "summary", markdown, data)
+    print(markdown)
+    print(f"wrote {', '.join(str(p) for p in written)} and {out / 'summary.md'}, {out / 'summary.json'}, {out / 'per_run.md'}")
+
+
+def _statistics_markdown(entry: dict[str, Any] | str) -> str:
+    """The markdown of an rliable statistics entry (taken out of it: summary.json keeps the numbers), or why there is none."""
+    if isinstance(entry, str):
+        return entry
+    entry.pop("probabilities_markdown")
+    return entry.pop("markdown")
+
+
+def _published_numbers(items: list[str]) -> dict[str, float]:
+    """:return: ``plot --published``'s ``ENV=RETURN`` items as a mapping, or a :class:`CommandError` naming a bad one"""
+    found = {}
+    for item in items:
+        env, _, value = item.partition("=")
+        try:
+            found[env] = float(value)
+        except ValueError:
+            raise CommandError(f"--published {item!r}: use ENV=RETURN, e.g. Hopper-v4=3517") from None
+        if not env:
+            raise CommandError(f"--published {item!r}: use ENV=RETURN, e.g. Hopper-v4=3517")
+    return found
+
+
+def _published_verdicts(groups: dict, published: dict[str, float], last_steps: int, budget: int) -> list[dict[str, Any]]:
+    """
+    Each label on an env with a published number, judged by the published-number rule
+    (:func:`sb3_omnet.analysis.verdicts.published_verdict`) over its evaluations in the ``last_steps`` env steps up to
+    ``budget``. A label with one seed gets its scores and no verdict; a label with a run whose evaluations end before
+    ``budget`` gets neither (its shared window would be an earlier one than the number's), and names those runs.
+    """
+    from sb3_omnet.analysis import verdicts
+    from sb3_omnet.analysis.runs import seed_scores
+
+    found: list[dict[str, Any]] = []
+    for (label, env), group in sorted(groups.items()):
+        if env not in published:
+            continue
+        threshold = (1 - verdicts.PUBLISHED_MARGIN) * published[env]
+        entry: dict[str, Any] = {"label": label, "env": env, "published": published[env], "threshold": threshold}
+        ended = [[run.seed, int(run.timesteps[-1])] for run in group if run.timesteps[-1] < budget]
+        if ended:
+            entry["ended_before"] = ended
+        else:
+            scores = seed_scores(until(group, budget), last_steps)
+            entry["scores"] = scores.tolist()
+            if len(scores) >= 2:
+                entry.update(verdicts.published_verdict(scores, published[env]))
+        found.append(entry)
+    return found
+
+
+def _published_markdown(found: list[dict[str, Any]], last_steps: int, budget: int) -> str:
+    """:return: :func:`_published_verdicts` as a markdown table"""
+    lines = [f"Against a published number at env step {budget} (docs/RESULTS.md's rule): each seed's mean return over "
+             f"the last {last_steps} env steps up to it; the mean over seeds with Student's t 95% interval; reached when its "
+             "lower bound is at least 0.9 of the number, short when its upper bound is below.", "",
+             "| label | env | published | per seed | mean [95% CI] | threshold | verdict |",
+             "|---|---|---|---|---|---|---|"]  # fmt: skip
+    for entry in found:
+        if "ended_before" in entry:
+            ends = ", ".join(f"seed {seed} at {step}" for seed, step in entry["ended_before"])
+            seeds, interval, verdict = "-", "-", f"none: ends before {budget} ({ends})"
+        else:
+            seeds = ", ".join(f"{score:.1f}" for score in entry["scores"])
+            if "verdict" in entry:
+                interval, verdict = f"{entry['mean']:.1f} [{entry['low']:.1f}, {entry['high']:.1f}]", entry["verdict"]
+            else:
+                interval, verdict = "-", "one seed: none"
+        lines.append(f"| {entry['label']} | {entry['env']} | {entry['published']:g} | {seeds} | {interval} | "
+                     f"{entry['threshold']:.1f} | {verdict} |")  # fmt: skip
+    return "\n".join(lines)
+
+
+def _budget_line(runs: list[Run], max_timesteps: int | None) -> str:
+    """:return: what ``--max-timesteps`` kept, naming the runs that ended before it (those are scored on their own
+    last steps, not at the others' env steps)"""
+    if max_timesteps is None:
+        return ""
+    short = [f"{r.label} {r.env} seed {r.seed} ({int(r.timesteps[-1])})" for r in runs if r.timesteps[-1] < max_timesteps]
+    return f", evaluations up to env step {max_timesteps}" + (f"; ending before it: {', '.join(short)}" if short else "")
+
+
+def _compared_label(of: str | None, runs: list[Run], labels: Iterable[str]) -> str | None:
+    """:return: ``of`` (``plot --of``) if it is among ``labels``, without it the first OMNet label among them"""
+    labels = set(labels)
+    if of is not None:
+        return of if of in labels else None
+    return next((run.label for run in runs if run.algo == "omnet" and run.label in labels), None)
+
+
+def _value_bias_statistics(
+    curves: dict, runs: list[Run], of: str | None, with_verdicts: bool = False, first_step: int | None = None
+) -> dict[str, Any]:
+    """
+    The probability that one label's value bias is smaller than each other label's (the rule of RESULTS.md's "How
+    verdicts are decided"), over the labels that measured it on every env with two runs or more each.
+
+    :param of: the label compared with the others (:func:`_compared_label`)
+    :param with_verdicts: also the rule's verdicts (:func:`sb3_omnet.analysis.verdicts.comparison_verdicts`)
+    :param first_step: the first env step ``curves`` keep (``plot --bias-from``), named in the markdown
+    :return: ``{"of", "improvements", "markdown"}`` (and ``"verdicts"``), or ``{}`` where there is nothing to compare
+    """
+    from sb3_omnet.analysis import statistics, verdicts
+
+    matrices = {label: m for label, m in statistics.value_bias_matrices(curves).items() if len(m) >= 2}
+    of = _compared_label(of, runs, matrices)
+    if of is None or len(matrices) < 2:
+        return {}
+    found = statistics.improvement_probabilities(matrices, of)
+    markdown = statistics.value_bias_markdown(found, of, {label: len(m) for label, m in matrices.items()}, first_step)
+    result: dict[str, Any] = {"of": of, "improvements": found, "markdown": markdown}
+    if with_verdicts:
+        envs = sorted({env for _, env in curves})  # the columns of value_bias_matrices
+        result["verdicts"] = verdicts.comparison_verdicts(matrices, envs, of, found)
+        table = verdicts.verdicts_markdown(result["verdicts"], found, of, "nearer the return than", ("better",))
+        result["markdown"] += "\n\n" + table
+    return result
+
+
+def _rliable_statistics(
+    groups: dict,
+    runs: list[Run],
+    last_steps: int,
+    scale: dict[str, tuple[float, float]] | None,
+    name: str,
+    undefined: str,
+    of: str | None,
+    improvements: bool = True,
+    verdicts: bool = False,
+) -> dict[str, Any] | str:
+    """
+    rliable's statistics of the normalized scores (:mod:`sb3_omnet.analysis.statistics`), with the probability of
+    improvement of ``of`` over each other label.
+
+    :param scale: per env, the returns that score 0 and 1; ``None`` where the scale is not defined
+    :param name: the scale, in words
+    :param undefined: why ``scale`` can be ``None``, in words
+    :param of: the label whose improvements are estimated (:func:`_compared_label`)
+    :param improvements: whether to estimate the probabilities of improvement (a per-env increasing change of scale
+        leaves them as they are, so one scale is enough)
+    :param verdicts: also the verdict rule's inputs and verdicts (:func:`sb3_omnet.analysis.verdicts.comparison_verdicts`)
+    :return: the statistics, or the sentence saying why there are none: the scale is not defined, or fewer than two
+        labels cover every env with two runs or more on each (a label with a single run on an env is left out, and the
+        statistics say so: its intervals would have zero width)
+    """
+    from sb3_omnet.analysis import statistics
+    from sb3_omnet.analysis import verdicts as rule
+
+    missing = f"No rliable statistics on {name}:"
+    if scale is None:
+        why = f"{missing} it is not defined here ({undefined})."
+        if not improvements:
+            return why
+        # the probability of improvement needs only the order of the scores within an env: the raw returns give it
+        raw = {env: (0.0, 1.0) for _, env in groups}
+        found = _rliable_statistics(groups, runs, last_steps, raw, "the raw returns", undefined, of, verdicts=verdicts)
+        if isinstance(found, str) or not found["improvements"]:
+            return why
+        table = found["probabilities_markdown"]  # the probabilities, not the aggregates of raw returns
+        left_out = f" Left out of them: {found['left_out']}" if found["left_out"] else ""
+        return (f"{why} The probabilities of improvement, from the raw returns (they depend only on their order):{left_out}"
+                f"\n\n{table}")  # fmt: skip
+    matrices, envs = statistics.score_matrices(groups, last_steps, scale)
+    if len(matrices) < 2:
+        return f"{missing} fewer than two labels ran on every env ({', '.join(envs)})."
+    single = sorted(key for key, group in groups.items() if key[0] in matrices and len(group) < 2)
+    # rliable takes as many runs of a label on each env as the env where it has the fewest
+    named = ", ".join(f"{label} on {env}" for label, env in single)
+    unsaid = f"one run only of {named}, and a bootstrap over one run has nothing to say."
+    for label in {label for label, _ in single}:
+        del matrices[label]
+    if len(matrices) < 2:
+        return f"{missing} {unsaid}"
+    of = _compared_label(of, runs, matrices)
+    taus = np.linspace(0.0, 1.25, 51)
+    aggregates = statistics.aggregate_estimates(matrices)
+    found = statistics.improvement_probabilities(matrices, of) if of is not None and improvements else {}
+    profiles = statistics.performance_profiles(matrices, taus)
+    markdown = statistics.statistics_markdown(aggregates, found, of, envs, {k: len(v) for k, v in matrices.items()}, name)
+    probabilities = markdown.rsplit("\n\n", 1)[1]
+    judged = None
+    if verdicts and of is not None and found:
+        judged = rule.comparison_verdicts(matrices, envs, of, found)
+        table = rule.verdicts_markdown(judged, found, of)
+        probabilities, markdown = f"{probabilities}\n\n{table}", f"{markdown}\n\n{table}"
+    if single:
+        markdown = f"Left out of the rliable statistics on {name}: {unsaid}\n\n{markdown}"
+    if not improvements:
+        markdown += "\n\nThe probabilities of improvement are the same on every scale that is increasing per env."
+    return {"aggregates": aggregates, "improvements": found, "of": of, "taus": taus.tolist(), "scale": name,
+            "profiles": {k: v.tolist() for k, v in profiles.items()}, "left_out": unsaid if single else None,
+            "verdicts": judged, "probabilities_markdown": probabilities, "markdown": markdown}  # fmt: skip
+
+
+def _model_file(run: Run) -> Path | None:
+    for candidate in (
+        run.path / f"{run.env}.zip",
+        *sorted(run.path.glob("rl_model_*_steps.zip")),
+        run.path / "best_model.zip",
+    ):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def maze_visitation(argv: list[str]) -> None:
+    """``sb3-omnet maze-visitation RUNS -o OUT``: visitation maps and visited-cell fractions, success rates."""
+    from sb3_omnet.analysis import maze_maps
+    from sb3_omnet.analysis.visitation import POSITIONS_FILE
+
+    parser = argparse.ArgumentParser(prog="sb3-omnet maze-visitation", description="Visitation maps of maze runs.")
+    parser.add_argument("folder", help="a folder of PointMaze2D-v0 runs that recorded positions.npz")
+    parser.add_argument("-o", "--out", default=None, help="output folder (default: <folder>/figures)")
+    parser.add_argument("--steps", nargs="+", type=int, default=[100, 500, 1000], help="K: env steps after the warm-up")
+    parser.add_argument("--bins", type=int, default=30, help="grid cells per side")
+    parser.add_argument("--labels", nargs="+", help="only these labels, in this order (default: all)")
+    args = parser.parse_args(argv)
+    if args.bins < 1 or min(args.steps) < 1:
+        raise CommandError("--bins and --steps must be >= 1")
+    runs = _runs(args.folder, args.labels, env="PointMaze2D-v0")
+    recorded = [r for r in runs if (r.path / POSITIONS_FILE).is_file()]
+    if not recorded:
+        raise CommandError(f"{args.folder}: no maze run recorded {POSITIONS_FILE} (the PositionRecorder callback)")
+    complete: list[Run] = []
+    skipped: list[Run] = []
+    for run in recorded:
+        with np.load(run.path / POSITIONS_FILE) as data:
+            enough = data["timesteps"].size and data["timesteps"].max() >= int(data["learning_starts"]) + max(args.steps)
+        (complete if enough else skipped).append(run)
+    if not complete:
+        raise CommandError(f"{args.folder}: no run has {max(args.steps)} env steps after its warm-up yet")
+    order = args.labels or sorted({r.label for r in complete})
+    groups = {key: group for key, group in group_runs(complete).items() if key[0] in order}
+    groups = dict(sorted(groups.items(), key=lambda item: order.index(item[0][0])))
+    out = Path(args.out or Path(args.folder) / "figures")
+    maps = maze_maps.visitation(groups, args.steps, args.bins)
+    rates = maze_maps.success_rates(group_runs(runs))
+    written = maze_maps.plot_visitation(maps, out) + maze_maps.plot_success(rates, out)
+    header = "| label | seeds | " + " | ".join(f"K = {k}" for k in args.steps) + " |"
+    lines = [
+        f"Fraction of the {args.bins}x{args.bins} cells visited in the first K env steps after the warm-up "
+        "(mean ± std across seeds; per seed in brackets)",
+        "",
+        header,
+        "|---|---|" + "---|" * len(args.steps),
+    ]
+    for label, per_k in maps.items():
+        cells = [f"{e['mean']:.3f} ± {e['std']:.3f} [{', '.join(f'{f:.3f}' for f in e['fractions'])}]" for e in per_k.values()]
+        lines.append(f"| {label} | {next(iter(per_k.values()))['seeds']} | " + " | ".join(cells) + " |")
+    every_step = sorted({int(s) for steps, _ in rates.values() for s in steps})
+    header = "| label | seeds | " + " | ".join(str(s) for s in every_step) + " |"
+    lines += ["", "Success rate of the deterministic evaluations (mean across seeds) at each evaluation step:", "",
+              header, "|---|---|" + "---|" * len(every_step)]  # fmt: skip
+    for label, (steps, values) in rates.items():
+        at = dict(zip(steps.tolist(), values.mean(axis=0)))
+        lines.append(
+            f"| {label} | {len(values)} | " + " | ".join(f"{at[s]:.2f}" if s in at else "-" for s in every_step) + " |"
+        )
+    fractions = {label: {str(k): e["fractions"] for k, e in per_k.items()} for label, per_k in maps.items()}
+    of = next(iter(maps))
+    improvements = maze_maps.coverage_improvements(fractions, of) if len(maps) > 1 else {}
+    if improvements and all(len(f) > 1 for per_k in fractions.values() for f in per_k.values()):
+        lines += ["", f"Probability that a run of {of} visits more cells than a run of each other label "
+                  "(95% stratified-bootstrap CI):", "", maze_maps.coverage_markdown(improvements, of)]  # fmt: skip
+    if skipped:
+        lines += [
+            "",
+            f"Skipped (fewer than {max(args.steps)} steps after the warm-up): "
+            + ", ".join(shown(r.path, out) for r in skipped),
+        ]
+    markdown = "\n".join(lines)
+    data = {label: {str(k): {key: e[key] for key in ("fractions", "mean", "std", "seeds")} for k, e in per_k.items()}
+            for label, per_k in maps.items()}  # fmt: skip
+    data_all = {"visited_fraction": data, "success_rate": {label: {"steps": s.tolist(), "per_seed": v.tolist()}
+                                                           for label, (s, v) in rates.items()},
+                "visited_fraction_improvements": {"of": of, "improvements": improvements}}  # fmt: skip
+    _write(out, "visitation", markdown, data_all)
+    print(markdown)
+    print(f"wrote {', '.join(str(p) for p in written)} and {out / 'visitation.md'}, {out / 'visitation.json'}")
+
+
+def trajectories(argv: list[str]) -> None:
+    """``sb3-omnet trajectories RUN -o OUT``: each actor subnet's deterministic path at saved checkpoints."""
+    import sb3_omnet
+    from sb3_omnet.analysis import maze_maps
+
+    parser = argparse.ArgumentParser(prog="sb3-omnet trajectories", description="Per-subnet paths of a maze run.")
+    parser.add_argument("run", help="a PointMaze2D-v0 run folder with checkpoints (rl_model_<N>_steps.zip)")
+    parser.add_argument("-o", "--out", default=None, help="output folder (default: <run>/figures)")
+    parser.add_argument(
+        "--grad-steps", nargs="+", type=int, help="gradient steps to show (nearest checkpoints; default: 4 spread)"
+    )
+    args = parser.parse_args(argv)
+    run = Path(args.run)
+    if not (run / "evaluations.npz").is_file() and not list(run.glob("*.zip")):
+        raise CommandError(f"{run}: not a run folder (no evaluations.npz or model zip)")
+    algo = run.parent.name
+    if algo not in sb3_omnet.ALGORITHMS:
+        raise CommandError(f"{run}: its parent folder {algo!r} is not an algorithm of this package")
+    models = [(path, sb3_omnet.ALGORITHMS[algo].load(path, device="cpu")) for path in maze_maps.checkpoints_of(run)]
+    if not models:
+        raise CommandError(f"{run}: no checkpoints (train with --save-freq) and no final model")
+    by_updates = {int(model._n_updates): (path, model) for path, model in models}
+    updates = sorted(by_updates)
+    if args.grad_steps:
+        chosen = sorted({min(updates, key=lambda u: abs(u - wanted)) for wanted in args.grad_steps})
+    else:
+        chosen = sorted({updates[int(i)] for i in np.linspace(0, len(updates) - 1, min(4, len(updates)))})
+    out = Path(args.out or run / "figures")
+    panels, data = [], {}
+    for grad_steps in chosen:
+        path, model = by_updates[grad_steps]
+        paths = maze_maps.subnet_paths(model)
+        panels.append((f"{grad_steps} gradient steps\n(env step {model.num_timesteps})", paths))
+        data[str(grad_steps)] = {"checkpoint": shown(path, out), "env_step": int(model.num_timesteps), "paths": paths.tolist()}
+    written = maze_maps.plot_trajectories(panels, out)
+    ends = ["| gradient steps | env step | subnets at the goal | final positions |", "|---|---|---|---|"]
+    from sb3_omnet.envs.maze import GOAL, GOAL_RADIUS
+
+    for grad_steps_key, entry in data.items():
+        final = np.array(entry["paths"])[:, -1]
+        reached = int((np.linalg.norm(final - np.array(GOAL), axis=1) < GOAL_RADIUS).sum())
+        positions = "; ".join(f"({x:.2f}, {y:.2f})" for x, y in final)
+        ends.append(f"| {grad_steps_key} | {entry['env_step']} | {reached} of {len(final)} | {positions} |")
+    _write(out, "trajectories", "\n".join(ends), data)
+    print("\n".join(ends))
+    print(f"wrote {', '.join(str(p) for p in written)}")
+
+
+def _checkpoint_runs_parser(prog: str, description: str, what: str) -> argparse.ArgumentParser:
+    """The arguments of the commands that read runs' checkpoints: runs, their algorithms, labels, steps, seed, -o."""
+    parser = argparse.ArgumentParser(prog=prog, description=description)
+    parser.add_argument("runs", nargs="+", help=f"run folders with checkpoints (rl_model_<N>_steps.zip){what}")
+    parser.add_argument(
+        "--algo", nargs="+", help="the algorithm that trained each run, or one for all (default: each run's parent folder)"
+    )
+    parser.add_argument("--labels", nargs="+", help="a name per run in the table (default: the folders as given)")
+    parser.add_argument("--steps", nargs="+", type=int, help="env steps to report (default: every checkpoint)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the policy's samples (and of what the command draws)")
+    parser.add_argument("-o", "--out", default=None, help="output folder (default: <run>/figures for one run)")
+    return parser
+
+
+def _checkpoint_runs(args: argparse.Namespace) -> tuple[list[tuple[Path, str, str]], Path]:
+    """:return: (run folder, algorithm name, label) of each run of a :func:`_checkpoint_runs_parser` command, and the
+    output folder"""
+    runs = [Path(run) for run in args.runs]
+    out = Path(args.out or runs[0] / "figures")
+    algos = args.algo or [run.parent.name for run in runs]
+    labels = args.labels or [shown(run, out) for run in runs]
+    if len(algos) == 1:
+        algos = algos * len(runs)
+    for name, values in (("--algo", algos), ("--labels", labels)):
+        if len(values) != len(runs):
+            raise CommandError(f"{name}: give one value per run ({len(runs)}), or none")
+    if args.out is None and len(runs) > 1:
+        raise CommandError("-o is needed with several runs")
+    return list(zip(runs, algos, labels)), out
+
+
+def diagnose(argv: list[str]) -> None:
+    """``sb3-omnet diagnose RUN [RUN ...]``: policy entropy, action spread and the critic's action-gradients per checkpoint."""
+    import sb3_omnet
+    from sb3_omnet.analysis import diagnose as diagnostics
+    from sb3_omnet.core.ensemble_sac import EnsembleSAC
+
+    parser = _checkpoint_runs_parser(
+        "sb3-omnet diagnose", "Policy diagnostics of runs' checkpoints, on their replay buffers.", " and a replay buffer"
+    )
+    parser.add_argument("--n", type=int, default=2560, help="observations per checkpoint (default: 2560)")
+    parser.add_argument(
+        "--append", action="store_true", help="keep the runs already in <out>/diagnostics.json (a run given again is replaced)"
+    )
+    args = parser.parse_args(argv)
+    runs, out = _checkpoint_runs(args)
+    if args.n < 2:
+        raise CommandError(f"--n={args.n} is not allowed: use an int >= 2")
+    results: dict[str, dict[int, dict[str, float]]] = {}
+    if args.append and (out / "diagnostics.json").is_file():  # the rows of runs whose folders may be gone
+        earlier = json.loads((out / "diagnostics.json").read_text())
+        results = {label: {int(step): values for step, values in by_step.items()} for label, by_step in earlier.items()}
+    for run, algo, label in runs:
+        algorithm = sb3_omnet.ALGORITHMS.get(algo)
+        if algorithm is None or not issubclass(algorithm, EnsembleSAC):
+            raise CommandError(f"{run}: algorithm {algo!r} is not one of this package's ensemble algorithms (pass --algo)")
+        try:
+            results[label] = diagnostics.diagnose_run(run, algorithm, args.steps, args.n, args.seed)
+        except ValueError as error:
+            raise CommandError(str(error)) from None
+    table = diagnostics.markdown_table(results)
+    data = {label: {str(step): values for step, values in by_step.items()} for label, by_step in results.items()}
+    _write(out, "diagnostics", table, data)
+    print(table)
+
+
+def value_bias(argv: list[str]) -> None:
+    """``sb3-omnet value-bias RUN [RUN ...]``: the value bias of runs' checkpoints, written as their ``value_bias.npz``."""
+    import sb3_omnet
+    from sb3_omnet.analysis import checkpoint_bias
+
+    parser = _checkpoint_runs_parser(
+        "sb3-omnet value-bias", "The value bias of runs' checkpoints, measured afterwards as the value-bias callback does.", ""
+    )
+    parser.add_argument("--env", default=None, help="env id to roll out (default: the run's, from its <env>/args.yml)")
+    parser.add_argument("--n-pairs", type=int, default=1000, help="(s, a) pairs per measurement (REDQ: 1000)")
+    parser.add_argument("--keep-first", type=int, default=350, help="states kept from the start of each episode (REDQ: ~350)")
+    parser.add_argument("--overwrite", action="store_true", help="replace a run's value_bias.npz")
+    args = parser.parse_args(argv)
+    runs, out = _checkpoint_runs(args)
+    for name in ("n_pairs", "keep_first"):
+        if getattr(args, name) < 1:
+            raise CommandError(f"--{name.replace('_', '-')}={getattr(args, name)} is not allowed: use an int >= 1")
+    results = {}
+    for run, algo, label in runs:
+        algorithm = sb3_omnet.ALGORITHMS.get(algo)
+        if algorithm is None:
+            raise CommandError(f"{run}: unknown algorithm {algo!r} (pass --algo; allowed: {', '.join(sb3_omnet.ALGORITHMS)})")
+        try:
+            path = checkpoint_bias.output_path(run, args.overwrite)  # refused before measuring, not after
+            results[label] = checkpoint_bias.measure_checkpoints(
+                run, algorithm, args.steps, args.env, args.n_pairs, args.keep_first, args.seed
+            )
+        except ValueError as error:
+            raise CommandError(str(error)) from None
+        np.savez(path, **results[label])  # type: ignore[arg-type]
+    table = checkpoint_bias.markdown_table(results)
+    data = {label: {key: values.tolist() for key, values in arrays.items()} for label, arrays in results.items()}
+    _write(out, "value_bias", table, data)
+    print(table)
+
+
+def run_cost(argv: list[str]) -> None:
+    """``sb3-omnet run-cost RUN [RUN ...]``: each run's minutes per 1000 env steps after the warm-up, as markdown."""
+    from sb3_omnet.analysis import run_cost as reader
+
+    parser = argparse.ArgumentParser(prog="sb3-omnet run-cost", description=(reader.__doc__ or "").split("\n\n")[0].strip())
+    parser.add_argument("runs", nargs="+", help="run folders (their *monitor.csv) or monitor.csv files")
+    parser.add_argument("--after", type=int, default=5000, help="env steps left out at the start (default: 5000)")
+    args = parser.parse_args(argv)
+    rows = ["| run | minutes per 1000 env steps | env steps measured |", "|---|---|---|"]
+    for run in map(Path, args.runs):
+        monitors = sorted(run.glob("*monitor.csv")) if run.is_dir() else [run]
+        if len(monitors) != 1:
+            raise CommandError(f"{run}: expected one monitor.csv, found {len(monitors)}")
+        try:
+            cost, measured = reader.minutes_per_1000_steps(monitors[0], args.after)
+        except ValueError as error:
+            raise CommandError(str(error)) from None
+        rows.append(f"| {run} | {cost:.2f} | {measured} |")
+    print("\n".join(rows))

@@ -383,8 +383,10 @@ def test_bad_spaces_raise_value_error():
 @pytest.mark.parametrize(
     "kwargs,match",
     [
-        (dict(n_target_subnets=6), "n_target_subnets=6 is not allowed: the critic has 5 subnets"),
-        (dict(n_target_subnets=0), "n_target_subnets=0"),
+        (dict(n_target_subnets=6), "n_target_members=6 is not allowed: the critic has 5 subnets"),
+        (dict(n_target_members=6), "n_target_members=6 is not allowed: the critic has 5 subnets"),
+        (dict(n_target_subnets=0), "n_target_members=0"),
+        (dict(n_target_subnets=3, n_target_members=4), "n_target_subnets=3 and n_target_members=4 given to OMNetSAC"),
         (dict(gradient_steps=-2), "gradient_steps=-2"),
         (dict(sde_sample_freq=-2), "sde_sample_freq=-2"),
         (dict(use_sde="yes"), "use_sde='yes'"),

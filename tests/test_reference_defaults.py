@@ -167,9 +167,9 @@ def test_n_updated_subnets():
     updated = [args[2] for args, _ in calls.calls]
     assert all(len(u) == 3 and len(set(u)) == 3 for u in updated)
     assert model.critic_update_counts.sum().item() == 60
-    with pytest.raises(ValueError, match="n_updated_subnets=6 is not allowed: the critic has 5 subnets"):
+    with pytest.raises(ValueError, match="n_updated_members=6 is not allowed: the critic has 5 subnets"):
         small(OMNetSAC, n_updated_subnets=6)
-    with pytest.raises(ValueError, match="n_updated_subnets=0 is not allowed"):
+    with pytest.raises(ValueError, match="n_updated_members=0 is not allowed"):
         small(OMNetSAC, n_updated_subnets=0)
 
 

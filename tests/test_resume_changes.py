@@ -23,8 +23,9 @@ def saved(tmp_path_factory):
     return path
 
 
-def test_the_papers_name_trains_that_many_subnets_per_gradient_step(saved):
-    model = OMNetSAC.load(saved, env=make_vec_env("Pendulum-v1"), n_updated_subnets=3)
+@pytest.mark.parametrize("name", ["n_updated_subnets", "n_updated_members"])  # the paper's name, the core's
+def test_the_papers_name_trains_that_many_subnets_per_gradient_step(saved, name):
+    model = OMNetSAC.load(saved, env=make_vec_env("Pendulum-v1"), **{name: 3})
     assert model.n_updated_members == 3 and model.loaded_changes == {"n_updated_members": (1, 3)}
     before = model.critic_update_counts.sum().item()
     model.learn(10, reset_num_timesteps=False)
@@ -74,10 +75,10 @@ REFUSED = "cannot change on resume of a saved OMNetSAC"
         (dict(policy_kwargs=dict(net_arch=[8])), f"policy_kwargs {REFUSED} (net_arch=[16] -> [8])"),
         (dict(buffer_size=10), f"buffer_size {REFUSED} (1000000 -> 10): the replay buffer"),
         (dict(use_sde=True), "use_sde cannot change on resume"),
-        (dict(n_updated_members=2), "n_updated_members is fixed by OMNetSAC; use n_updated_subnets"),
         (dict(actor_q_reduction="min"), "actor_q_reduction is fixed by OMNetSAC"),
         (dict(bogus=1), "bogus is not a hyperparameter of OMNetSAC"),
-        (dict(n_updated_subnets=9), "n_updated_subnets=9 is not allowed: the critic has 5 subnets"),
+        (dict(n_updated_subnets=9), "n_updated_members=9 is not allowed: the critic has 5 subnets"),
+        (dict(n_updated_members=9), "n_updated_members=9 is not allowed: the critic has 5 subnets"),
         (dict(ent_coef=-1), "ent_coef=-1 is not allowed"),
     ],
 )

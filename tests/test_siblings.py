@@ -189,10 +189,26 @@ def test_every_hyperparameter_entry_builds(name):
         cls("MlpPolicy", "Pendulum-v1", **kwargs)  # every key is an argument the algorithm accepts
 
 
+@pytest.mark.parametrize(
+    "algorithm,alias,name",
+    [(REDQ, "n_target_critics", "n_target_members"), (OMNetSAC, "n_target_subnets", "n_target_members"),
+     (OMNetSAC, "n_updated_subnets", "n_updated_members")],
+)  # fmt: skip
+def test_a_papers_name_is_an_alias_of_the_cores(algorithm, alias, name):
+    """One knob, one attribute: the core's name and the paper's alias set the same thing; both at odds is refused."""
+    kwargs = dict(policy_kwargs=dict(net_arch=[8]), learning_starts=10)
+    assert getattr(algorithm("MlpPolicy", "Pendulum-v1", **{alias: 3}, **kwargs), name) == 3
+    assert getattr(algorithm("MlpPolicy", "Pendulum-v1", **{name: 3}, **kwargs), name) == 3
+    assert getattr(algorithm("MlpPolicy", "Pendulum-v1", **{alias: 3, name: 3}, **kwargs), name) == 3
+    with pytest.raises(ValueError, match=f"{alias}=3 and {name}=4 given to {algorithm.__name__}"):
+        algorithm("MlpPolicy", "Pendulum-v1", **{alias: 3, name: 4}, **kwargs)
+    assert alias not in vars(algorithm("MlpPolicy", "Pendulum-v1", **kwargs))  # no second attribute
+
+
 def test_bad_sibling_args():
     with pytest.raises(ValueError, match="reset_interval=0"):
         SRSAC("MlpPolicy", "Pendulum-v1", reset_interval=0)
-    with pytest.raises(ValueError, match="n_target_critics=11"):
+    with pytest.raises(ValueError, match="n_target_members=11"):
         REDQ("MlpPolicy", "Pendulum-v1", n_target_critics=11)
     with pytest.raises(ValueError, match=r"dropout=1\.5"):
         DroQ("MlpPolicy", "Pendulum-v1", policy_kwargs=dict(dropout=1.5))

@@ -27,16 +27,37 @@ def check_spaces(algorithm: str, observation_space: spaces.Space, action_space: 
 def check_members(model: Any, n_members: int, masked: bool) -> None:
     """
     Raise ``ValueError`` where the built critic does not fit the algorithm: a member count other than the one it is
-    defined with (``required_n_members``), or more updated or target members than the critic has (each named as the
-    algorithm's constructor names it, ``argument_names``).
+    defined with (``required_n_members``), or more updated or target members than the critic has.
     """
     required = model.required_n_members
     if required is not None and n_members != required:
         raise ValueError(f"n_critics={n_members} is not allowed: {type(model).__name__} is defined with {required} critic(s)")
     members = "subnets" if masked else "critics"
     for name in ("n_updated_members", "n_target_members"):
-        value, public = getattr(model, name), model.argument_names.get(name, name)
-        check(value is None or value <= n_members, public, value, f"the critic has {n_members} {members} (use <= {n_members})")
+        value = getattr(model, name)
+        check(value is None or value <= n_members, name, value, f"the critic has {n_members} {members} (use <= {n_members})")
+
+
+def take_aliases(algorithm: str, aliases: dict[str, str], given: dict[str, Any], defaults: dict[str, Any]) -> dict[str, Any]:
+    """
+    The core's arguments with a paper's names resolved: an alias given (not ``None``) stands for its core name.
+
+    :param algorithm: the class, for the error
+    :param aliases: alias -> core name
+    :param given: what the constructor received, aliases (``None``: not given) and core names
+    :param defaults: each core name's default, to tell a core name the caller gave from one left as it was
+    :return: core name -> value, for every core name in ``aliases``
+    :raise ValueError: when an alias and its core name are both given, with different values
+    """
+    resolved = {name: given[name] for name in aliases.values()}
+    for alias, name in aliases.items():
+        if given[alias] is None:
+            continue
+        if resolved[name] != defaults[name] and resolved[name] != given[alias]:
+            raise ValueError(f"{alias}={given[alias]!r} and {name}={resolved[name]!r} given to {algorithm}: {alias} is the "
+                             f"paper's name of {name}, give one of them")  # fmt: skip
+        resolved[name] = given[alias]
+    return resolved
 
 
 def check_algorithm_args(args: dict[str, Any]) -> None:

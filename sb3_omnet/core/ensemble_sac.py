@@ -134,8 +134,9 @@ class EnsembleSAC(PersistentSAC, LoggedSAC):
     required_n_members: ClassVar[int | None] = None
     #: True where the collecting model re-initialises its own networks during ``learn`` (SR-SAC's resets)
     resets_networks: ClassVar[bool] = False
-    #: the names under which a subclass's constructor takes the core's arguments (OMNet: ``n_target_subnets``), for errors
-    argument_names: ClassVar[dict[str, str]] = {}
+    #: a paper's names for the core's arguments, which a subclass's constructor and ``load`` also take (OMNet's
+    #: ``n_target_subnets`` for ``n_target_members``): alias -> the core's name (``core.arguments.take_aliases``)
+    aliases: ClassVar[dict[str, str]] = {}
     #: the core's arguments a subclass fixes (OMNet's ``actor_q_reduction``): refused by its constructor and by ``load``
     fixed_arguments: ClassVar[tuple[str, ...]] = ()
     policy: EnsembleSACPolicy

@@ -101,8 +101,7 @@ def plan_load(
     :raise ValueError: one line naming a key that is unknown, fixed by the algorithm, or cannot change on load
     """
     fixed_by_cls: tuple[str, ...] = getattr(cls, "fixed_arguments", ())
-    public_names: dict[str, str] = getattr(cls, "argument_names", {})
-    aliases = {public: core for core, public in public_names.items()}
+    aliases: dict[str, str] = getattr(cls, "aliases", {})
     names = hyperparameter_names(cls)
     for_sb3: dict[str, Any] = {}
     after: dict[str, Any] = {}
@@ -112,8 +111,7 @@ def plan_load(
             for_sb3[key] = value
             continue
         if key in fixed_by_cls:
-            hint = f"; use {public_names[key]}" if key in public_names else ""
-            raise ValueError(f"{key} is fixed by {cls.__name__}{hint}")
+            raise ValueError(f"{key} is fixed by {cls.__name__}")
         if key not in names:
             raise ValueError(f"{key} is not a hyperparameter of {cls.__name__}, so it cannot change on resume")
         attribute = aliases.get(key, key)

@@ -11,7 +11,7 @@ Hopper-v4: &paper
   learning_rate: 3.0e-4
   gradient_steps: 20
   policy_delay: 20
-  n_target_critics: 2
+  n_target_members: 2
   policy_kwargs: "dict(init='xavier', n_critics=10, net_arch=[256, 256])"
   target_entropy: -1.0
 Walker2d-v4: &walker2d_v4

@@ -28,6 +28,7 @@ from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
 
 from sb3_omnet.callbacks.subnet_episodes import SubnetEpisodeCallback
 from sb3_omnet.common.validation import check_int
+from sb3_omnet.core.arguments import take_aliases
 from sb3_omnet.core.callbacks import callback_list
 from sb3_omnet.core.ensemble_sac import EnsembleSAC
 from sb3_omnet.omnet.policies import OMNetCnnPolicy, OMNetMultiInputPolicy, OMNetSACPolicy
@@ -42,9 +43,11 @@ class OMNetSAC(EnsembleSAC):
     :param policy: ``"OMNetSACPolicy"`` (alias ``"MlpPolicy"``), ``"CnnPolicy"`` (images), ``"MultiInputPolicy"``
         (``Dict`` observations) or a policy class
     :param env: the environment or its registered id
-    :param n_target_subnets: the TD target is the min over this many distinct random subnets (the paper: 2)
-    :param n_updated_subnets: how many distinct random critic subnets each gradient step trains (the paper: 1);
+    :param n_target_members: the TD target is the min over this many distinct random subnets (the paper: 2)
+    :param n_updated_members: how many distinct random critic subnets each gradient step trains (the paper: 1);
         more is an ablation, with the sum of their MSE losses as REDQ's critics have
+    :param n_target_subnets: the paper's name of ``n_target_members`` (an alias: give one of them)
+    :param n_updated_subnets: the paper's name of ``n_updated_members`` (an alias)
     :param masked_updates: True (default): each optimizer step changes only the trained subnet's weights and
         their Adam moments; False: plain Adam, whose moments also move weights outside the subnet
     :param kwargs: every other argument of :class:`~sb3_omnet.core.ensemble_sac.EnsembleSAC`
@@ -58,31 +61,33 @@ class OMNetSAC(EnsembleSAC):
         "MultiInputPolicy": OMNetMultiInputPolicy,
     }
     policy: OMNetSACPolicy
-    argument_names: ClassVar[dict[str, str]] = {
-        "n_target_members": "n_target_subnets",
-        "n_updated_members": "n_updated_subnets",
-    }
-    fixed_arguments = ("n_updated_members", "n_target_members", "actor_q_reduction")
+    aliases: ClassVar[dict[str, str]] = {"n_target_subnets": "n_target_members", "n_updated_subnets": "n_updated_members"}
+    fixed_arguments = ("actor_q_reduction",)
 
     def __init__(
         self,
         policy: str | type[OMNetSACPolicy],
         env: GymEnv | str,
-        n_target_subnets: int = 2,
-        n_updated_subnets: int = 1,
+        n_target_members: int = 2,
+        n_updated_members: int = 1,
+        n_target_subnets: int | None = None,
+        n_updated_subnets: int | None = None,
         masked_updates: bool = True,
         **kwargs: Any,
     ) -> None:
         for fixed in self.fixed_arguments:
             if fixed in kwargs:
-                raise ValueError(f"{fixed} is fixed by OMNet; use n_target_subnets or n_updated_subnets")
-        for name, value, paper in (("n_target_subnets", n_target_subnets, 2), ("n_updated_subnets", n_updated_subnets, 1)):
-            check_int(name, value, why=f"(the paper: {paper})")
+                raise ValueError(f"{fixed} is fixed by OMNet (the actor maximises the mean Q of all subnets)")
+        given = {"n_target_members": n_target_members, "n_updated_members": n_updated_members,
+                 "n_target_subnets": n_target_subnets, "n_updated_subnets": n_updated_subnets}  # fmt: skip
+        members = take_aliases("OMNetSAC", self.aliases, given, {"n_target_members": 2, "n_updated_members": 1})
+        for name, paper in (("n_target_members", 2), ("n_updated_members", 1)):
+            check_int(name, members[name], why=f"(the paper: {paper})")
         super().__init__(
             policy,
             env,
-            n_updated_members=n_updated_subnets,
-            n_target_members=n_target_subnets,
+            n_updated_members=members["n_updated_members"],
+            n_target_members=members["n_target_members"],
             actor_q_reduction="mean",
             masked_updates=masked_updates,
             **kwargs,

@@ -5,6 +5,7 @@ from typing import Any, ClassVar
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv
 
+from sb3_omnet.core.arguments import take_aliases
 from sb3_omnet.core.ensemble_sac import EnsembleSAC
 from sb3_omnet.redq.policies import REDQCnnPolicy, REDQMultiInputPolicy, REDQPolicy
 
@@ -17,7 +18,8 @@ class REDQ(EnsembleSAC):
 
     :param policy: ``"MlpPolicy"`` (ten critics; ``policy_kwargs=dict(n_critics=N)`` changes N) or a policy class
     :param env: the environment or its registered id
-    :param n_target_critics: M, the size of the random subset of the TD target
+    :param n_target_members: M, the size of the random subset of the TD target
+    :param n_target_critics: an alias of ``n_target_members`` (this package's name for it in 0.1.0): give one of them
     :param kwargs: every other argument of :class:`~sb3_omnet.core.ensemble_sac.EnsembleSAC`
     """
 
@@ -26,9 +28,18 @@ class REDQ(EnsembleSAC):
         "CnnPolicy": REDQCnnPolicy,
         "MultiInputPolicy": REDQMultiInputPolicy,
     }
-    argument_names: ClassVar[dict[str, str]] = {"n_target_members": "n_target_critics"}
+    aliases: ClassVar[dict[str, str]] = {"n_target_critics": "n_target_members"}
 
-    def __init__(self, policy: str | type[REDQPolicy], env: GymEnv | str, n_target_critics: int = 2, **kwargs: Any) -> None:
+    def __init__(
+        self,
+        policy: str | type[REDQPolicy],
+        env: GymEnv | str,
+        n_target_members: int = 2,
+        n_target_critics: int | None = None,
+        **kwargs: Any,
+    ) -> None:
         kwargs.setdefault("n_updated_members", None)
         kwargs.setdefault("actor_q_reduction", "mean")
-        super().__init__(policy, env, n_target_members=n_target_critics, **kwargs)
+        given = {"n_target_members": n_target_members, "n_target_critics": n_target_critics}
+        members = take_aliases("REDQ", self.aliases, given, {"n_target_members": 2})
+        super().__init__(policy, env, n_target_members=members["n_target_members"], **kwargs)

@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pytest
 
-from sb3_omnet.zoo import scripts as zoo_commands
 from sb3_omnet.presets import PresetFallbackWarning, has_preset, paper_hyperparams
 from sb3_omnet.sweeps.grid import _hyperparams
+from sb3_omnet.zoo import scripts as zoo_commands
 
 QUICKSTART = Path(__file__).parent.parent / "examples" / "quickstart.py"
 

@@ -14,24 +14,18 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_benchmark_writes_its_table_and_json(tmp_path):
     subprocess.run(
         [sys.executable, "-m", "benchmarks.train_step", "--envs", "Pendulum-v1", "--repeats", "1", "--gradient-steps", "2",
-         "--env-steps", "2", "--fill", "300", "--no-sbx", "--memory", "--out", str(tmp_path)],
+         "--env-steps", "2", "--fill", "300", "--no-sbx", "--net-arch", "64", "64", "--out", str(tmp_path)],
         cwd=ROOT, check=True, capture_output=True, timeout=600,
-    )  # fmt: skip
-    record = json.loads((tmp_path / "train_step_Pendulum-v1.json").read_text())
+    )  # fmt: skip  (every row, small networks; memory, a process per row, is the next test's, on three rows)
+    record = json.loads((tmp_path / "train_step_Pendulum-v1_2x64.json").read_text())
     results = record["results"]
     assert set(results) >= {"sb3 SAC(gradient_steps=20)", "sac20", "redq", "omnet", "crossq", "tqc"}
     assert results["sb3 SAC(gradient_steps=20)"]["vs_sb3_sac"] == 1.0 and results["redq"]["flops_vs_redq"] == 1.0
     # one critic subnet trained per step: far fewer FLOPs than REDQ's ten critics
     assert results["omnet"]["flops_vs_redq"] < 0.35 and results["omnet"]["mflops_per_gradient_step"] > 0
     assert results["redq"]["env_step_time_vs_redq"] == 1.0
-    for row in results.values():
-        assert row["env_steps_per_second"] > 0 and row["model_tensors_mb"] > 0
-        # measured on Linux (a float, never negative), None where /proc is missing
-        peak = row["train_peak_mb"]
-        assert (isinstance(peak, float) and peak >= 0) if Path("/proc/self/clear_refs").exists() else peak is None
-    # one critic network, however many subnets: less tensor memory than REDQ's ten critics
-    assert results["omnet"]["model_tensors_mb"] < results["redq"]["model_tensors_mb"]
-    text = (tmp_path / "train_step_Pendulum-v1.md").read_text()
+    assert all(row["env_steps_per_second"] > 0 for row in results.values())
+    text = (tmp_path / "train_step_Pendulum-v1_2x64.md").read_text()
     assert "| omnet |" in text
     # the machine is named: the CPU model and its vector extension, in the header and the JSON
     hardware = record["hardware"]
@@ -65,6 +59,13 @@ def test_benchmark_with_other_networks_a_subset_of_rows_and_one_thread(tmp_path)
     assert "1 torch threads" in text and "batch 64, 2x32 networks" in text
     # 2 x 32 networks hold far fewer weights than the default 2 x 256 ones
     assert record["results"]["omnet"]["model_tensors_mb"] < 0.5
+    for row in record["results"].values():
+        assert row["model_tensors_mb"] > 0
+        # measured on Linux (a float, never negative), None where /proc is missing
+        peak = row["train_peak_mb"]
+        assert (isinstance(peak, float) and peak >= 0) if Path("/proc/self/clear_refs").exists() else peak is None
+    # one critic network, however many subnets: less tensor memory than REDQ's ten critics
+    assert record["results"]["omnet"]["model_tensors_mb"] < record["results"]["redq"]["model_tensors_mb"]
 
 
 def test_benchmark_names_an_unknown_row(tmp_path):

@@ -226,6 +226,7 @@ def test_bad_input_is_one_line_and_exit_code_2(tmp_path, args, message):
     assert len(lines) == 1 and message in lines[0] and "Traceback" not in result.stderr + result.stdout
 
 
+@pytest.mark.slow  # 45 s: two Optuna trials through rl_zoo3
 def test_optuna_tuning_samples_omnet_parameters(tmp_path):
     result = cli("train", "--algo", "omnet", "--env", "Pendulum-v1", "-n", "200", "-optimize", "--n-trials", "2",
                  "--sampler", "random", "--pruner", "none", "--n-evaluations", "1", "--eval-episodes", "1",

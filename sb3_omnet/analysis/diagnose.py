@@ -62,9 +62,7 @@ def model_diagnostics(model: EnsembleSAC, observations: th.Tensor) -> dict[str, 
     return result
 
 
-def one_step_probe(
-    model: EnsembleSAC, env_id: str, n_probes: int = 10, horizon: int = 200, seed: int = 0
-) -> dict[str, float]:
+def one_step_probe(model: EnsembleSAC, env_id: str, n_probes: int = 10, horizon: int = 200, seed: int = 0) -> dict[str, float]:
     """
     Whether one deviation from the policy changes where it goes: from ``n_probes`` states that the deterministic
     policy reaches (a random 0-99 steps into an episode), the discounted return-to-go over ``horizon`` steps of

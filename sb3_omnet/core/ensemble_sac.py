@@ -35,10 +35,9 @@ from sb3_omnet.core.diagnostics import action_gradient_stats, policy_stats, read
 from sb3_omnet.core.optim import fused_polyak_update, subnet_step
 from sb3_omnet.core.persistence import NonFiniteError, PersistentSAC
 from sb3_omnet.core.policies import (
+    ENSEMBLE_POLICIES,
     EnsembleActor,
-    EnsembleCnnPolicy,
     EnsembleCritic,
-    EnsembleMultiInputPolicy,
     EnsembleSACPolicy,
 )
 from sb3_omnet.core.profiling import (
@@ -125,11 +124,7 @@ class EnsembleSAC(PersistentSAC, LoggedSAC):
     :param _init_setup_model: build the networks now (SB3 internal)
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
-        "MlpPolicy": EnsembleSACPolicy,
-        "CnnPolicy": EnsembleCnnPolicy,
-        "MultiInputPolicy": EnsembleMultiInputPolicy,
-    }
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = ENSEMBLE_POLICIES.aliases()
     #: the number of critic members an algorithm is defined with (1 for the single-critic variants)
     required_n_members: ClassVar[int | None] = None
     #: True where the collecting model re-initialises its own networks during ``learn`` (SR-SAC's resets)

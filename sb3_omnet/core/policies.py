@@ -1,6 +1,6 @@
 """Actor and critic ensembles for the high-replay-ratio SAC family (SAC-20, REDQ, DroQ, OMNet)."""
 
-from typing import Any, ClassVar
+from typing import Any, ClassVar, NamedTuple, cast
 
 import numpy as np
 import torch as th
@@ -534,16 +534,33 @@ class EnsembleSACPolicy(SACPolicy):
         return super().predict(observation, state, episode_start, deterministic)
 
 
-class EnsembleCnnPolicy(EnsembleSACPolicy):
-    """:class:`EnsembleSACPolicy` for image observations (SB3's ``NatureCNN`` features extractor)."""
+class PolicyFamily(NamedTuple):
+    """A policy class and its variants for image and ``Dict`` observations, as SB3's ``MlpPolicy`` family."""
 
-    default_features_extractor = NatureCNN
+    mlp: type[EnsembleSACPolicy]
+    cnn: type[EnsembleSACPolicy]
+    multi_input: type[EnsembleSACPolicy]
+
+    def aliases(self) -> dict[str, type[BasePolicy]]:
+        """The algorithm's ``policy_aliases``: ``"MlpPolicy"``, ``"CnnPolicy"``, ``"MultiInputPolicy"``."""
+        return {"MlpPolicy": self.mlp, "CnnPolicy": self.cnn, "MultiInputPolicy": self.multi_input}
 
 
-class EnsembleMultiInputPolicy(EnsembleSACPolicy):
-    """:class:`EnsembleSACPolicy` for ``Dict`` observations (SB3's ``CombinedExtractor``)."""
+def policy_family(mlp: type[EnsembleSACPolicy], prefix: str, shared: str = "") -> PolicyFamily:
+    """
+    ``mlp`` with its two variants: SB3's ``NatureCNN`` and ``CombinedExtractor`` as the default features extractors,
+    named ``<prefix>CnnPolicy`` and ``<prefix>MultiInputPolicy`` in ``mlp``'s module (bind them there under those names:
+    saved models name their policy class by module and name).
 
-    default_features_extractor = CombinedExtractor
+    :param shared: what the docstrings add about the features extractor (OMNet's: dense and shared by the subnets)
+    """
+    variants = []
+    for kind, extractor, observations in (("Cnn", NatureCNN, "image"), ("MultiInput", CombinedExtractor, "``Dict``")):
+        name = f"{prefix}{kind}Policy"
+        doc = f":class:`{mlp.__name__}` for {observations} observations (SB3's ``{extractor.__name__}``{shared})."
+        body = {"default_features_extractor": extractor, "__module__": mlp.__module__, "__qualname__": name, "__doc__": doc}
+        variants.append(cast(type[EnsembleSACPolicy], type(name, (mlp,), body)))
+    return PolicyFamily(mlp, variants[0], variants[1])
 
 
 class ConfiguredEnsemblePolicy(EnsembleSACPolicy):
@@ -553,6 +570,10 @@ class ConfiguredEnsemblePolicy(EnsembleSACPolicy):
 
     def __init__(self, observation_space: spaces.Space, action_space: spaces.Box, lr_schedule: Schedule, **kwargs: Any):
         super().__init__(observation_space, action_space, lr_schedule, **{**self.defaults, **kwargs})
+
+
+ENSEMBLE_POLICIES = policy_family(EnsembleSACPolicy, "Ensemble")
+EnsembleCnnPolicy, EnsembleMultiInputPolicy = ENSEMBLE_POLICIES.cnn, ENSEMBLE_POLICIES.multi_input
 
 
 def check_policy_args(

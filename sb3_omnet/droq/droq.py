@@ -5,14 +5,7 @@ from typing import Any, ClassVar
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv
 
-from sb3_omnet.droq.policies import (
-    DroQCnnPolicy,
-    DroQMultiInputPolicy,
-    DroQPolicy,
-    SinDroQCnnPolicy,
-    SinDroQMultiInputPolicy,
-    SinDroQPolicy,
-)
+from sb3_omnet.droq.policies import DROQ_POLICIES, SIN_DROQ_POLICIES
 from sb3_omnet.sac20.policies import SAC20Policy
 from sb3_omnet.sac20.sac20 import SAC20
 
@@ -32,11 +25,7 @@ class DroQ(SAC20):
     :param kwargs: every argument of :class:`~sb3_omnet.core.ensemble_sac.EnsembleSAC`
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
-        "MlpPolicy": DroQPolicy,
-        "CnnPolicy": DroQCnnPolicy,
-        "MultiInputPolicy": DroQMultiInputPolicy,
-    }
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = DROQ_POLICIES.aliases()
 
     def __init__(self, policy: str | type[SAC20Policy], env: GymEnv | str, **kwargs: Any) -> None:
         kwargs.setdefault("actor_update", "after_critic")
@@ -52,9 +41,5 @@ class SinDroQ(DroQ):
     :param kwargs: every argument of :class:`~sb3_omnet.core.ensemble_sac.EnsembleSAC`
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
-        "MlpPolicy": SinDroQPolicy,
-        "CnnPolicy": SinDroQCnnPolicy,
-        "MultiInputPolicy": SinDroQMultiInputPolicy,
-    }
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = SIN_DROQ_POLICIES.aliases()
     required_n_members = 1

@@ -2,9 +2,7 @@
 
 from typing import Any, ClassVar
 
-from stable_baselines3.common.torch_layers import CombinedExtractor, NatureCNN
-
-from sb3_omnet.core.policies import ConfiguredEnsemblePolicy
+from sb3_omnet.core.policies import ConfiguredEnsemblePolicy, policy_family
 
 
 class DroQPolicy(ConfiguredEnsemblePolicy):
@@ -23,28 +21,10 @@ class SinDroQPolicy(ConfiguredEnsemblePolicy):
     defaults: ClassVar[dict[str, Any]] = {**DroQPolicy.defaults, "n_critics": 1}
 
 
-class DroQCnnPolicy(DroQPolicy):
-    """:class:`DroQPolicy` for image observations (SB3's ``NatureCNN``)."""
+DROQ_POLICIES = policy_family(DroQPolicy, "DroQ")
+DroQCnnPolicy, DroQMultiInputPolicy = DROQ_POLICIES.cnn, DROQ_POLICIES.multi_input
 
-    default_features_extractor = NatureCNN
-
-
-class DroQMultiInputPolicy(DroQPolicy):
-    """:class:`DroQPolicy` for ``Dict`` observations (SB3's ``CombinedExtractor``)."""
-
-    default_features_extractor = CombinedExtractor
-
-
-class SinDroQCnnPolicy(SinDroQPolicy):
-    """:class:`SinDroQPolicy` for image observations (SB3's ``NatureCNN``)."""
-
-    default_features_extractor = NatureCNN
-
-
-class SinDroQMultiInputPolicy(SinDroQPolicy):
-    """:class:`SinDroQPolicy` for ``Dict`` observations (SB3's ``CombinedExtractor``)."""
-
-    default_features_extractor = CombinedExtractor
-
+SIN_DROQ_POLICIES = policy_family(SinDroQPolicy, "SinDroQ")
+SinDroQCnnPolicy, SinDroQMultiInputPolicy = SIN_DROQ_POLICIES.cnn, SIN_DROQ_POLICIES.multi_input
 
 MlpPolicy = DroQPolicy

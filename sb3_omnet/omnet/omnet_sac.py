@@ -31,7 +31,7 @@ from sb3_omnet.common.validation import check_int
 from sb3_omnet.core.arguments import take_aliases
 from sb3_omnet.core.callbacks import callback_list
 from sb3_omnet.core.ensemble_sac import EnsembleSAC
-from sb3_omnet.omnet.policies import OMNetCnnPolicy, OMNetMultiInputPolicy, OMNetSACPolicy
+from sb3_omnet.omnet.policies import OMNET_POLICIES, OMNetSACPolicy
 
 
 class OMNetSAC(EnsembleSAC):
@@ -54,12 +54,7 @@ class OMNetSAC(EnsembleSAC):
         (``learning_rate``, ``gradient_steps``, ``policy_delay``, ``learning_starts``, ``seed``, ...)
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
-        "MlpPolicy": OMNetSACPolicy,
-        "OMNetSACPolicy": OMNetSACPolicy,
-        "CnnPolicy": OMNetCnnPolicy,
-        "MultiInputPolicy": OMNetMultiInputPolicy,
-    }
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {**OMNET_POLICIES.aliases(), "OMNetSACPolicy": OMNetSACPolicy}
     policy: OMNetSACPolicy
     aliases: ClassVar[dict[str, str]] = {"n_target_subnets": "n_target_members", "n_updated_subnets": "n_updated_members"}
     fixed_arguments = ("actor_q_reduction",)

@@ -5,12 +5,11 @@ from typing import Any
 
 import torch as th
 from gymnasium import spaces
-from stable_baselines3.common.torch_layers import CombinedExtractor, NatureCNN
 from stable_baselines3.common.type_aliases import Schedule
 
 from sb3_omnet.core.layers import MaskedLinear
 from sb3_omnet.core.masks import check_subnet_config
-from sb3_omnet.core.policies import EnsembleSACPolicy
+from sb3_omnet.core.policies import EnsembleSACPolicy, policy_family
 
 
 class OMNetSACPolicy(EnsembleSACPolicy):
@@ -98,16 +97,7 @@ class OMNetSACPolicy(EnsembleSACPolicy):
         return data
 
 
-class OMNetCnnPolicy(OMNetSACPolicy):
-    """:class:`OMNetSACPolicy` for image observations (SB3's ``NatureCNN``, dense and shared by the subnets)."""
-
-    default_features_extractor = NatureCNN
-
-
-class OMNetMultiInputPolicy(OMNetSACPolicy):
-    """:class:`OMNetSACPolicy` for ``Dict`` observations (SB3's ``CombinedExtractor``, dense and shared by the subnets)."""
-
-    default_features_extractor = CombinedExtractor
-
+OMNET_POLICIES = policy_family(OMNetSACPolicy, "OMNet", shared=", dense and shared by the subnets")
+OMNetCnnPolicy, OMNetMultiInputPolicy = OMNET_POLICIES.cnn, OMNET_POLICIES.multi_input
 
 MlpPolicy = OMNetSACPolicy

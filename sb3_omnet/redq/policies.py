@@ -2,9 +2,7 @@
 
 from typing import Any, ClassVar
 
-from stable_baselines3.common.torch_layers import CombinedExtractor, NatureCNN
-
-from sb3_omnet.core.policies import ConfiguredEnsemblePolicy
+from sb3_omnet.core.policies import ConfiguredEnsemblePolicy, policy_family
 
 
 class REDQPolicy(ConfiguredEnsemblePolicy):
@@ -13,16 +11,7 @@ class REDQPolicy(ConfiguredEnsemblePolicy):
     defaults: ClassVar[dict[str, Any]] = {"n_critics": 10}
 
 
-class REDQCnnPolicy(REDQPolicy):
-    """:class:`REDQPolicy` for image observations (SB3's ``NatureCNN``)."""
-
-    default_features_extractor = NatureCNN
-
-
-class REDQMultiInputPolicy(REDQPolicy):
-    """:class:`REDQPolicy` for ``Dict`` observations (SB3's ``CombinedExtractor``)."""
-
-    default_features_extractor = CombinedExtractor
-
+REDQ_POLICIES = policy_family(REDQPolicy, "REDQ")
+REDQCnnPolicy, REDQMultiInputPolicy = REDQ_POLICIES.cnn, REDQ_POLICIES.multi_input
 
 MlpPolicy = REDQPolicy

@@ -7,7 +7,7 @@ from stable_baselines3.common.type_aliases import GymEnv
 
 from sb3_omnet.core.arguments import take_aliases
 from sb3_omnet.core.ensemble_sac import EnsembleSAC
-from sb3_omnet.redq.policies import REDQCnnPolicy, REDQMultiInputPolicy, REDQPolicy
+from sb3_omnet.redq.policies import REDQ_POLICIES, REDQPolicy
 
 
 class REDQ(EnsembleSAC):
@@ -23,11 +23,7 @@ class REDQ(EnsembleSAC):
     :param kwargs: every other argument of :class:`~sb3_omnet.core.ensemble_sac.EnsembleSAC`
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
-        "MlpPolicy": REDQPolicy,
-        "CnnPolicy": REDQCnnPolicy,
-        "MultiInputPolicy": REDQMultiInputPolicy,
-    }
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = REDQ_POLICIES.aliases()
     aliases: ClassVar[dict[str, str]] = {"n_target_critics": "n_target_members"}
 
     def __init__(

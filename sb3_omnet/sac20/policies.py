@@ -2,9 +2,7 @@
 
 from typing import Any, ClassVar
 
-from stable_baselines3.common.torch_layers import CombinedExtractor, NatureCNN
-
-from sb3_omnet.core.policies import ConfiguredEnsemblePolicy
+from sb3_omnet.core.policies import ConfiguredEnsemblePolicy, policy_family
 
 
 class SAC20Policy(ConfiguredEnsemblePolicy):
@@ -19,28 +17,10 @@ class SinSACPolicy(ConfiguredEnsemblePolicy):
     defaults: ClassVar[dict[str, Any]] = {"n_critics": 1}
 
 
-class SAC20CnnPolicy(SAC20Policy):
-    """:class:`SAC20Policy` for image observations (SB3's ``NatureCNN``)."""
+SAC20_POLICIES = policy_family(SAC20Policy, "SAC20")
+SAC20CnnPolicy, SAC20MultiInputPolicy = SAC20_POLICIES.cnn, SAC20_POLICIES.multi_input
 
-    default_features_extractor = NatureCNN
-
-
-class SAC20MultiInputPolicy(SAC20Policy):
-    """:class:`SAC20Policy` for ``Dict`` observations (SB3's ``CombinedExtractor``)."""
-
-    default_features_extractor = CombinedExtractor
-
-
-class SinSACCnnPolicy(SinSACPolicy):
-    """:class:`SinSACPolicy` for image observations (SB3's ``NatureCNN``)."""
-
-    default_features_extractor = NatureCNN
-
-
-class SinSACMultiInputPolicy(SinSACPolicy):
-    """:class:`SinSACPolicy` for ``Dict`` observations (SB3's ``CombinedExtractor``)."""
-
-    default_features_extractor = CombinedExtractor
-
+SIN_SAC_POLICIES = policy_family(SinSACPolicy, "SinSAC")
+SinSACCnnPolicy, SinSACMultiInputPolicy = SIN_SAC_POLICIES.cnn, SIN_SAC_POLICIES.multi_input
 
 MlpPolicy = SAC20Policy

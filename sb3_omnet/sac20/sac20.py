@@ -6,14 +6,7 @@ from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv
 
 from sb3_omnet.core.ensemble_sac import EnsembleSAC
-from sb3_omnet.sac20.policies import (
-    SAC20CnnPolicy,
-    SAC20MultiInputPolicy,
-    SAC20Policy,
-    SinSACCnnPolicy,
-    SinSACMultiInputPolicy,
-    SinSACPolicy,
-)
+from sb3_omnet.sac20.policies import SAC20_POLICIES, SIN_SAC_POLICIES, SAC20Policy
 
 
 class SAC20(EnsembleSAC):
@@ -28,11 +21,7 @@ class SAC20(EnsembleSAC):
     :param kwargs: every argument of :class:`~sb3_omnet.core.ensemble_sac.EnsembleSAC`
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
-        "MlpPolicy": SAC20Policy,
-        "CnnPolicy": SAC20CnnPolicy,
-        "MultiInputPolicy": SAC20MultiInputPolicy,
-    }
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = SAC20_POLICIES.aliases()
 
     def __init__(self, policy: str | type[SAC20Policy], env: GymEnv | str, **kwargs: Any) -> None:
         kwargs.setdefault("n_updated_members", None)
@@ -50,9 +39,5 @@ class SinSAC(SAC20):
     :param kwargs: every argument of :class:`~sb3_omnet.core.ensemble_sac.EnsembleSAC`
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
-        "MlpPolicy": SinSACPolicy,
-        "CnnPolicy": SinSACCnnPolicy,
-        "MultiInputPolicy": SinSACMultiInputPolicy,
-    }
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = SIN_SAC_POLICIES.aliases()
     required_n_members = 1

@@ -6,14 +6,7 @@ from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv
 
 from sb3_omnet.common.validation import check_int
-from sb3_omnet.sac20.policies import (
-    SAC20CnnPolicy,
-    SAC20MultiInputPolicy,
-    SAC20Policy,
-    SinSACCnnPolicy,
-    SinSACMultiInputPolicy,
-    SinSACPolicy,
-)
+from sb3_omnet.sac20.policies import SAC20_POLICIES, SIN_SAC_POLICIES, SAC20Policy
 from sb3_omnet.sac20.sac20 import SAC20
 
 
@@ -30,11 +23,7 @@ class SRSAC(SAC20):
     :param kwargs: every argument of :class:`~sb3_omnet.core.ensemble_sac.EnsembleSAC`
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
-        "MlpPolicy": SAC20Policy,
-        "CnnPolicy": SAC20CnnPolicy,
-        "MultiInputPolicy": SAC20MultiInputPolicy,
-    }
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = SAC20_POLICIES.aliases()
     resets_networks = True
 
     def __init__(
@@ -62,9 +51,5 @@ class SRSinSAC(SRSAC):
     :param kwargs: every argument of :class:`SRSAC`
     """
 
-    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
-        "MlpPolicy": SinSACPolicy,
-        "CnnPolicy": SinSACCnnPolicy,
-        "MultiInputPolicy": SinSACMultiInputPolicy,
-    }
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = SIN_SAC_POLICIES.aliases()
     required_n_members = 1

@@ -46,6 +46,27 @@ def test_runs_rebuilt_from_a_plot_summary_give_back_its_tables(tmp_path):
     assert second == first
 
 
+def test_a_summary_is_rebuilt_from_its_json_unrounded_and_from_its_markdown_without_one(tmp_path):
+    """summary.json's tables (0.2.0) give the runs back as they were; a summary written before, markdown only, to
+    its tables' precision (returns to 0.1, the bias to 0.01)."""
+    for seed in (0, 1):
+        folder = _run(tmp_path / "runs", "omnet", "omnet", "Hopper-v4", seed, [[12.3456, 12.3456], [98.7654, 98.7654]])
+        np.savez(folder / "value_bias.npz", timesteps=np.array([2000.0]), normalized_mean=np.array([0.12345 + seed]),
+                 mean=np.array([1.234567]))  # fmt: skip
+    main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "fig"), *PLOT])
+    summary = tmp_path / "fig" / "summary.md"
+    assert "tables" in json.loads(summary.with_suffix(".json").read_text())
+    for run in rebuild_runs(summary):
+        np.testing.assert_array_equal(run.mean_returns, [12.3456, 98.7654])
+        assert run.value_bias is not None
+        assert run.value_bias["normalized_mean"][0] == pytest.approx(0.12345 + run.seed, abs=1e-12)
+        assert run.value_bias["mean"][0] == pytest.approx(1.234567, abs=1e-12)
+    summary.with_suffix(".json").unlink()  # as a summary of an older plot
+    for run in rebuild_runs(summary):
+        np.testing.assert_allclose(run.mean_returns, [12.3, 98.8])
+        assert run.value_bias is not None and run.value_bias["normalized_mean"][0] == pytest.approx(0.12 + run.seed)
+
+
 def test_plot_reads_run_folders_and_summaries_together(tmp_path):
     _runs_with_bias(tmp_path / "runs")
     main(["plot", str(tmp_path / "runs"), "-o", str(tmp_path / "all"), *PLOT])

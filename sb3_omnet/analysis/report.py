@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from sb3_omnet.analysis.runs import Run, until
+from sb3_omnet.analysis.runs import Run, common_curve, until
 
 
 def per_run_scores(groups: dict, curves: dict, last_steps: int, out: Path) -> tuple[str, list[dict[str, Any]]]:
@@ -277,3 +277,26 @@ def flops_vs_redq(groups: dict[tuple[str, str], list[Run]]) -> dict[str, float]:
     for (label, env), value in counted.items():
         ratios.setdefault(label, []).append(value / redq[env])
     return {label: float(np.mean(values)) for label, values in ratios.items()}
+
+
+def per_seed_tables(groups: dict[tuple[str, str], list[Run]], bias: dict, raw_bias: dict) -> dict[str, list[dict[str, Any]]]:
+    """
+    The per-seed tables of a summary, unrounded, for ``summary.json`` (what :func:`~sb3_omnet.analysis.summaries.rebuild_runs`
+    reads back): each label and env's evaluation steps every seed has and each seed's mean return there, and the
+    normalized value bias and Q - G where the runs measured them.
+
+    :param bias: :func:`~sb3_omnet.analysis.figures.value_bias_curves` of the runs (normalized)
+    :param raw_bias: the same with ``key="mean"`` (Q - G)
+    :return: ``"returns"``, ``"bias"``, ``"raw_bias"``: lists of ``{"label", "env", "steps", "per_seed"}``, ``per_seed``
+        a list per seed (the table's seed order) of its values at ``steps``
+    """
+
+    def entry(key: tuple[str, str], steps: np.ndarray, values: np.ndarray) -> dict[str, Any]:
+        return {"label": key[0], "env": key[1], "steps": [int(s) for s in steps], "per_seed": values.tolist()}
+
+    tables: dict[str, list[dict[str, Any]]] = {"returns": [], "bias": [], "raw_bias": []}
+    for key, group in groups.items():
+        tables["returns"].append(entry(key, *common_curve(group)))
+    for name, curves in (("bias", bias), ("raw_bias", raw_bias)):
+        tables[name] = [entry(key, steps, values) for key, (steps, values) in curves.items()]
+    return tables

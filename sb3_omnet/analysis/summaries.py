@@ -1,12 +1,16 @@
 """
-Runs rebuilt from the ``summary.md`` that ``sb3-omnet plot`` writes, for runs whose folders are gone: a results
-folder committed with its tables can be plotted again beside new runs, at equal env steps. The per-seed tables give
-each evaluation's mean return (to 0.1; every episode of a rebuilt evaluation holds that mean, so per-episode spread
-is lost) and, where the runs measured it, the normalized value bias (to 0.01) and Q - G itself (4 significant digits);
-a summary of one env gives each label's FLOPs relative to REDQ (to 0.01) where it counted them.
-This module is the one reader of that format; :mod:`sb3_omnet.analysis.figures` writes it.
+Runs rebuilt from a summary that ``sb3-omnet plot`` wrote, for runs whose folders are gone: a results folder
+committed with its tables can be plotted again beside new runs, at equal env steps. Each evaluation's mean return is
+kept (every episode of a rebuilt evaluation holds that mean, so per-episode spread is lost) and, where the runs
+measured it, the normalized value bias and Q - G itself; a summary of one env gives each label's FLOPs relative to REDQ
+where it counted them.
+
+A ``summary.json`` with ``"tables"`` (``plot`` writes them since 0.2.0: :func:`sb3_omnet.analysis.report.per_seed_tables`)
+is read as it is, unrounded. A summary written before has only its markdown tables, read back here (the one reader of
+that format; :mod:`sb3_omnet.analysis.figures` writes it): returns to 0.1, the bias to 0.01, Q - G to 4 digits.
 """
 
+import json
 import re
 from pathlib import Path
 
@@ -81,17 +85,42 @@ def _algo(label: str) -> str:
     return max(prefixes, key=len) if prefixes else label
 
 
+def _tables_of_markdown(markdown: str) -> tuple[dict[str, Table], dict[tuple[str, str], float]]:
+    return summary_tables(markdown), flops_column(markdown)
+
+
+def _tables_of_json(path: Path) -> tuple[dict[str, Table], dict[tuple[str, str], float]] | None:
+    """The tables of a ``summary.json`` beside the summary, or ``None`` where there is none or it holds no tables."""
+    if not path.is_file():
+        return None
+    data = json.loads(path.read_text())
+    if "tables" not in data:
+        return None
+    tables: dict[str, Table] = {}
+    for name, key in (("returns", "returns"), ("bias", "bias"), ("raw bias", "raw_bias")):
+        tables[name] = {}
+        for entry in data["tables"][key]:
+            columns = np.array(entry["per_seed"], dtype=float).T  # (steps, seeds)
+            tables[name][(entry["label"], entry["env"])] = {s: list(c) for s, c in zip(entry["steps"], columns)}
+    envs = {env for _, env in tables["returns"]}
+    ratios = data.get("flops_vs_redq") or {}
+    flops = (
+        {(label, env): float(ratios[label]) for label, env in tables["returns"] if label in ratios} if len(envs) == 1 else {}
+    )
+    return tables, flops
+
+
 def rebuild_runs(summary: str | Path) -> list[Run]:
     """
-    :param summary: a ``summary.md`` written by ``sb3-omnet plot``, whose returns table lists every evaluation
+    :param summary: a ``summary.md`` written by ``sb3-omnet plot`` (its ``summary.json`` read where it has the tables),
+        whose returns table lists every evaluation
     :return: its runs, one per label, env and seed column, in memory: ``path`` is the summary, ``seed`` the column's
         index (the table orders each label's seeds), ``value_bias`` the bias table's rows where it has them; the
         algorithm is the label's (:func:`_algo`)
     :raises ValueError: when the file holds no returns table
     """
     summary = Path(summary)
-    markdown = summary.read_text()
-    tables, flops = summary_tables(markdown), flops_column(markdown)
+    tables, flops = _tables_of_json(summary.with_suffix(".json")) or _tables_of_markdown(summary.read_text())
     if not tables["returns"]:
         raise ValueError(f"{summary}: no per-seed returns table ('{RETURNS_TITLE}') to rebuild runs from")
     runs = []

@@ -178,7 +178,8 @@ def plot(argv: list[str]) -> None:
     data = {"normalized_scores": table, "flops_vs_redq": flops, "rliable": None if isinstance(stats, str) else stats,
             "rliable_fixed_scale": None if isinstance(fixed, str) else fixed,
             "value_bias_improvements": bias_improvements or None, "published": against_published or None,
-            "runs": [report.shown(r.path, out) for r in runs], "per_run": per_run_rows}  # fmt: skip
+            "runs": [report.shown(r.path, out) for r in runs], "per_run": per_run_rows,
+            "tables": report.per_seed_tables(groups, bias_curves, raw_bias)}  # fmt: skip
     _write(out, "summary", markdown, data)
     print(markdown)
     print(f"wrote {', '.join(str(p) for p in written)} and {out / 'summary.md'}, {out / 'summary.json'}, {out / 'per_run.md'}")

@@ -9,10 +9,9 @@ import numpy as np
 import pytest
 
 import sb3_omnet
-from sb3_omnet.analysis.figures import normalized_scores, seed_scores
 from sb3_omnet.analysis.maze_maps import coverage_summary, subnet_paths
 from sb3_omnet.analysis.reference import REFERENCES, fixed_scale, random_return
-from sb3_omnet.analysis.runs import find_runs, group_runs
+from sb3_omnet.analysis.runs import find_runs, group_runs, normalized_scores, seed_scores
 from sb3_omnet.analysis.statistics import aggregate_estimates, curve_interval, improvement_probabilities, score_matrices
 from sb3_omnet.analysis.visitation import load_positions, visitation_counts, visited_fraction
 from sb3_omnet.cli import main

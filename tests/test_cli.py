@@ -145,8 +145,7 @@ def test_value_bias_measures_each_checkpoint_afterwards(trained, tmp_path):
     from stable_baselines3.common.logger import Logger
     from stable_baselines3.common.vec_env import DummyVecEnv
 
-    from sb3_omnet.analysis.figures import value_bias_curves
-    from sb3_omnet.analysis.runs import find_runs
+    from sb3_omnet.analysis.runs import find_runs, value_bias_curves
     from sb3_omnet.callbacks.value_bias import ValueBiasCallback
 
     run = tmp_path / "logs" / "omnet" / "Pendulum-v1_1"

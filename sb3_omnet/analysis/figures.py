@@ -1,7 +1,9 @@
 """
 The paper's result figures from run folders (Figures 2, 3, 4 and 9): learning curves with
 bootstrap confidence bands across seeds, the normalized score, the FLOPs-vs-score scatter, normalized-score
-curves (the ablations) and value-bias curves. Each figure is written as PNG and PDF.
+curves (the ablations) and value-bias curves. Each figure is written as PNG and PDF. Plotting only: what they show
+is computed in :mod:`~sb3_omnet.analysis.runs` and :mod:`~sb3_omnet.analysis.report`, the tables are
+:mod:`~sb3_omnet.analysis.tables`.
 """
 
 from collections.abc import Mapping
@@ -15,12 +17,9 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import FuncFormatter
 
-from sb3_omnet.analysis.runs import Run, common_curve, group_runs, load_value_bias, seed_scores
+from sb3_omnet.analysis.runs import BiasCurves, Groups, common_curve, normalized_scores
 from sb3_omnet.analysis.statistics import curve_interval
-from sb3_omnet.analysis.summaries import BIAS_TITLE, ENV_COLUMN, FLOPS_COLUMN
 from sb3_omnet.analysis.verdicts import PUBLISHED_MARGIN
-
-Groups = dict[tuple[str, str], list[Run]]
 
 
 def save_figure(fig: Figure, out: str | Path, name: str) -> list[Path]:
@@ -83,29 +82,6 @@ def plot_learning_curves(groups: Groups, out: str | Path, published: Mapping[str
     return save_figure(fig, out, "learning_curves")
 
 
-def normalized_scores(groups: Groups, last_steps: int) -> dict[str, dict]:
-    """
-    The paper's normalized score: per (label, env) the average evaluation return over the last ``last_steps`` env
-    steps, averaged over seeds, divided by the best such average among the labels on that env; then averaged over
-    envs. It is defined where the best average is positive (the MuJoCo and maze returns); elsewhere it is NaN.
-
-    :return: per label: ``raw`` and ``normalized`` per env, ``seeds`` per env, and ``mean`` (over envs)
-    """
-    raw = {key: float(seed_scores(runs, last_steps).mean()) for key, runs in groups.items()}
-    best: dict[str, float] = {}
-    for (_, env), score in raw.items():
-        best[env] = max(best.get(env, -np.inf), score)
-    table: dict[str, dict] = {}
-    for (label, env), score in raw.items():
-        entry = table.setdefault(label, {"raw": {}, "normalized": {}, "seeds": {}})
-        entry["raw"][env] = score
-        entry["normalized"][env] = score / best[env] if best[env] > 0 else float("nan")
-        entry["seeds"][env] = len(groups[(label, env)])
-    for entry in table.values():
-        entry["mean"] = float(np.mean(list(entry["normalized"].values())))
-    return table
-
-
 def plot_normalized_curves(groups: Groups, out: str | Path, last_steps: int) -> list[Path] | None:
     """The ablation figure: per label, the evaluation return normalized per env (by the best final average, as in
     :func:`normalized_scores`) and averaged over envs, over env steps; ``None`` where the score is not defined."""
@@ -146,39 +122,8 @@ def plot_flops_scatter(table: dict[str, dict], flops_vs_redq: dict[str, float], 
     return save_figure(fig, out, "flops_vs_score")
 
 
-BiasCurves = dict[tuple[str, str], tuple[np.ndarray, np.ndarray]]
 #: the value-bias figure switches to a symmetric log scale when a normalized bias exceeds this
 SYMLOG_ABOVE = 50.0
-
-
-def value_bias_curves(
-    runs: list[Run], max_timesteps: int | None = None, key: str = "normalized_mean", min_timesteps: int | None = None
-) -> BiasCurves:
-    """
-    :param runs: runs, those with a ``value_bias.npz`` are used
-    :param max_timesteps: the last env step kept (default: all)
-    :param key: the measurement: ``normalized_mean`` (Q - G over ``max(|mean G|, 10)``) or ``mean`` (Q - G)
-    :param min_timesteps: the first env step kept (default: all; e.g. the first measurement after the warm-up)
-    :return: per (label, env), the env steps every seed measured and the bias at them, (seeds, steps)
-    """
-    curves: BiasCurves = {}
-    measured = {id(run): bias for run in runs if (bias := load_value_bias(run)) is not None}
-    for group_key, group in group_runs([run for run in runs if id(run) in measured]).items():
-        loaded = [measured[id(run)] for run in group]
-        steps = loaded[0]["timesteps"]
-        for data in loaded[1:]:
-            steps = np.intersect1d(steps, data["timesteps"])
-        if max_timesteps is not None:
-            steps = steps[steps <= max_timesteps]
-        if min_timesteps is not None:
-            steps = steps[steps >= min_timesteps]
-        if len(steps) == 0:
-            continue
-        # files without the key (folders rebuilt from tables that kept only the normalized bias) give NaN
-        unknown = np.full(len(steps), np.nan)
-        picked = [d[key][np.searchsorted(d["timesteps"], steps)] if key in d else unknown for d in loaded]
-        curves[group_key] = steps, np.array(picked)
-    return curves
 
 
 def plot_value_bias(curves: BiasCurves, out: str | Path) -> list[Path] | None:
@@ -201,67 +146,6 @@ def plot_value_bias(curves: BiasCurves, out: str | Path) -> list[Path] | None:
         ax.legend(fontsize=7)
     fig.suptitle("Normalized value bias of the critic: mean across seeds, 95% bootstrap CI of the mean (rliable)", fontsize=10)
     return save_figure(fig, out, "value_bias")
-
-
-def value_bias_markdown(curves: BiasCurves, raw: BiasCurves | None = None) -> str | None:
-    """
-    :param curves: the normalized bias (:func:`value_bias_curves`)
-    :param raw: the bias Q - G itself (``key="mean"``), a column per seed beside the normalized one
-    :return: the value bias per label, env and measured env step (mean and std across seeds, per seed) as markdown;
-        ``None`` when no run measured it
-    """
-    if not curves:
-        return None
-    lines = [f"{BIAS_TITLE} (Q - G) / max(|mean G|, 10) of the value-bias callback (Q - G itself per seed; nan "
-             "where a run kept only the normalized bias, such as one rebuilt from an older summary):", "",
-             "| label | env | env steps | bias: mean ± std across seeds | per seed | Q - G per seed |",
-             "|---|---|---|---|---|---|"]  # fmt: skip
-    for key, (steps, values) in curves.items():
-        raw_values = raw[key][1] if raw is not None and key in raw else np.full_like(values, np.nan)
-        for step, column, raw_column in zip(steps, values.T, raw_values.T):
-            per_seed = ", ".join(f"{v:.2f}" for v in column)
-            raw_per_seed = ", ".join(f"{v:.4g}" for v in raw_column)
-            lines.append(f"| {key[0]} | {key[1]} | {int(step)} | {column.mean():.2f} ± {column.std():.2f} | {per_seed} | "
-                         f"{raw_per_seed} |")  # fmt: skip
-    return "\n".join(lines)
-
-
-def scores_markdown(table: dict[str, dict], last_steps: int, flops_vs_redq: dict[str, float] | None = None) -> str:
-    """:return: the normalized-score table (and FLOPs ratios) as markdown"""
-    envs = sorted({env for entry in table.values() for env in entry["raw"]})
-    header = ["label", *[f"{env}{ENV_COLUMN}" for env in envs], "normalized score"]
-    if flops_vs_redq:
-        header.append(FLOPS_COLUMN)
-    lines = [f"Average evaluation return over the last {last_steps} env steps, mean over seeds; normalized by the best "
-             "label on each env, then averaged over envs.", "", "| " + " | ".join(header) + " |",
-             "|" + "---|" * len(header)]  # fmt: skip
-    for label, entry in sorted(table.items(), key=lambda item: -np.nan_to_num(item[1]["mean"], nan=-np.inf)):
-        cells = [label]
-        for env in envs:
-            if env in entry["raw"]:
-                cells.append(f"{entry['raw'][env]:.1f} / {entry['normalized'][env]:.2f}, {entry['seeds'][env]}")
-            else:
-                cells.append("-")
-        cells.append(f"{entry['mean']:.2f}")
-        if flops_vs_redq:
-            cells.append(f"{flops_vs_redq[label]:.2f}" if label in flops_vs_redq else "-")
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines)
-
-
-def returns_markdown(groups: Groups, steps: list[int] | None = None) -> str:
-    """:return: per label and env, the evaluation return (mean and std across seeds, per seed in brackets) at the
-    given env steps (default: every evaluation step the runs share) as markdown"""
-    lines = ["| label | env | env steps | return: mean ± std across seeds | per seed |", "|---|---|---|---|---|"]
-    for (label, env), runs in groups.items():
-        shared, values = common_curve(runs)
-        for step in steps or list(shared):
-            if step not in shared:
-                continue
-            column = values[:, list(shared).index(step)]
-            per_seed = ", ".join(f"{v:.1f}" for v in column)
-            lines.append(f"| {label} | {env} | {step} | {column.mean():.1f} ± {column.std():.1f} | {per_seed} |")
-    return "\n".join(lines)
 
 
 def plot_statistics(

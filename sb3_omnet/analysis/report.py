@@ -21,7 +21,7 @@ def per_run_scores(groups: dict, curves: dict, last_steps: int, out: Path) -> tu
     it) and its mean |normalized value bias| over the checkpoints kept, unrounded in the data and to 4 significant
     digits in the table, so that a sentence quoting them needs no average of rounded cells.
 
-    :param curves: :func:`sb3_omnet.analysis.figures.value_bias_curves` of the same runs
+    :param curves: :func:`sb3_omnet.analysis.runs.value_bias_curves` of the same runs
     :return: the markdown table and its rows
     """
     from sb3_omnet.analysis.runs import load_value_bias, seed_scores
@@ -285,7 +285,7 @@ def per_seed_tables(groups: dict[tuple[str, str], list[Run]], bias: dict, raw_bi
     reads back): each label and env's evaluation steps every seed has and each seed's mean return there, and the
     normalized value bias and Q - G where the runs measured them.
 
-    :param bias: :func:`~sb3_omnet.analysis.figures.value_bias_curves` of the runs (normalized)
+    :param bias: :func:`~sb3_omnet.analysis.runs.value_bias_curves` of the runs (normalized)
     :param raw_bias: the same with ``key="mean"`` (Q - G)
     :return: ``"returns"``, ``"bias"``, ``"raw_bias"``: lists of ``{"label", "env", "steps", "per_seed"}``, ``per_seed``
         a list per seed (the table's seed order) of its values at ``steps``

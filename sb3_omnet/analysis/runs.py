@@ -207,3 +207,61 @@ def seed_scores(runs: list[Run], last_steps: int) -> np.ndarray:
     steps, values = common_curve(runs)
     window = steps > steps.max() - last_steps
     return values[:, window].mean(axis=1)
+
+
+Groups = dict[tuple[str, str], list[Run]]
+#: per (label, env): the env steps every seed measured and the value bias there, (seeds, steps)
+BiasCurves = dict[tuple[str, str], tuple[np.ndarray, np.ndarray]]
+
+
+def normalized_scores(groups: Groups, last_steps: int) -> dict[str, dict]:
+    """
+    The paper's normalized score: per (label, env) the average evaluation return over the last ``last_steps`` env
+    steps, averaged over seeds, divided by the best such average among the labels on that env; then averaged over
+    envs. It is defined where the best average is positive (the MuJoCo and maze returns); elsewhere it is NaN.
+
+    :return: per label: ``raw`` and ``normalized`` per env, ``seeds`` per env, and ``mean`` (over envs)
+    """
+    raw = {key: float(seed_scores(runs, last_steps).mean()) for key, runs in groups.items()}
+    best: dict[str, float] = {}
+    for (_, env), score in raw.items():
+        best[env] = max(best.get(env, -np.inf), score)
+    table: dict[str, dict] = {}
+    for (label, env), score in raw.items():
+        entry = table.setdefault(label, {"raw": {}, "normalized": {}, "seeds": {}})
+        entry["raw"][env] = score
+        entry["normalized"][env] = score / best[env] if best[env] > 0 else float("nan")
+        entry["seeds"][env] = len(groups[(label, env)])
+    for entry in table.values():
+        entry["mean"] = float(np.mean(list(entry["normalized"].values())))
+    return table
+
+
+def value_bias_curves(
+    runs: list[Run], max_timesteps: int | None = None, key: str = "normalized_mean", min_timesteps: int | None = None
+) -> BiasCurves:
+    """
+    :param runs: runs, those with a ``value_bias.npz`` are used
+    :param max_timesteps: the last env step kept (default: all)
+    :param key: the measurement: ``normalized_mean`` (Q - G over ``max(|mean G|, 10)``) or ``mean`` (Q - G)
+    :param min_timesteps: the first env step kept (default: all; e.g. the first measurement after the warm-up)
+    :return: per (label, env), the env steps every seed measured and the bias at them, (seeds, steps)
+    """
+    curves: BiasCurves = {}
+    measured = {id(run): bias for run in runs if (bias := load_value_bias(run)) is not None}
+    for group_key, group in group_runs([run for run in runs if id(run) in measured]).items():
+        loaded = [measured[id(run)] for run in group]
+        steps = loaded[0]["timesteps"]
+        for data in loaded[1:]:
+            steps = np.intersect1d(steps, data["timesteps"])
+        if max_timesteps is not None:
+            steps = steps[steps <= max_timesteps]
+        if min_timesteps is not None:
+            steps = steps[steps >= min_timesteps]
+        if len(steps) == 0:
+            continue
+        # files without the key (folders rebuilt from tables that kept only the normalized bias) give NaN
+        unknown = np.full(len(steps), np.nan)
+        picked = [d[key][np.searchsorted(d["timesteps"], steps)] if key in d else unknown for d in loaded]
+        curves[group_key] = steps, np.array(picked)
+    return curves

@@ -5,7 +5,7 @@ scores, performance profiles, and the probability that one algorithm improves on
 
 The scores are normalized per run: each seed's average evaluation return over the last ``last_steps`` env steps,
 either on the paper's scale (divided by the best label's seed-averaged score on that env, as
-:func:`sb3_omnet.analysis.figures.normalized_scores`, so 1 is the best label on average) or on a fixed scale per env
+:func:`sb3_omnet.analysis.runs.normalized_scores`, so 1 is the best label on average) or on a fixed scale per env
 (:mod:`sb3_omnet.analysis.reference`).
 """
 
@@ -172,7 +172,7 @@ def value_bias_matrices(curves: dict[tuple[str, str], tuple[np.ndarray, np.ndarr
     probability that A's critic is nearer the return than B's).
 
     :param curves: per (label, env), the checkpoints' env steps and the normalized bias at them, (seeds, steps)
-        (:func:`sb3_omnet.analysis.figures.value_bias_curves`)
+        (:func:`sb3_omnet.analysis.runs.value_bias_curves`)
     :return: per label, shape ``(runs, envs)`` over the envs every label measured (seeds beyond the fewest any env
         has are left out, as in :func:`score_matrices`); labels missing one of those envs are left out
     """

@@ -11,7 +11,16 @@ from typing import Any
 import numpy as np
 
 from sb3_omnet.analysis import report
-from sb3_omnet.analysis.runs import Run, find_runs, group_runs, is_run_folder, read_run_folder, until
+from sb3_omnet.analysis.runs import (
+    Run,
+    find_runs,
+    group_runs,
+    is_run_folder,
+    normalized_scores,
+    read_run_folder,
+    until,
+    value_bias_curves,
+)
 from sb3_omnet.analysis.summaries import RETURNS_TITLE, rebuild_runs
 from sb3_omnet.common.usage import CommandError
 
@@ -69,7 +78,7 @@ def _write(out: Path, name: str, markdown: str, data: dict[str, Any]) -> None:
 
 def plot(argv: list[str]) -> None:
     """``sb3-omnet plot RUNS -o OUT``: learning curves, normalized scores, FLOPs scatter, value bias."""
-    from sb3_omnet.analysis import figures, reference
+    from sb3_omnet.analysis import figures, reference, tables
 
     parser = argparse.ArgumentParser(prog="sb3-omnet plot", description="The paper's result figures from run folders.")
     parser.add_argument("folders", nargs="+", metavar="RUNS",
@@ -128,7 +137,7 @@ def plot(argv: list[str]) -> None:
     out = Path(args.out or Path(args.folders[0]) / "figures")
     groups = group_runs(runs)
     written = figures.plot_learning_curves(groups, out, published)
-    table = figures.normalized_scores(groups, args.last_steps)
+    table = normalized_scores(groups, args.last_steps)
     curves = figures.plot_normalized_curves(groups, out, args.last_steps)
     written += curves or []
     flops: dict[str, float] = {}
@@ -136,7 +145,7 @@ def plot(argv: list[str]) -> None:
         flops = report.flops_vs_redq(groups)
         if flops and all(np.isfinite(table[label]["mean"]) for label in flops):
             written += figures.plot_flops_scatter(table, flops, out)
-    bias_curves = figures.value_bias_curves(runs, args.max_timesteps, min_timesteps=args.bias_from)
+    bias_curves = value_bias_curves(runs, args.max_timesteps, min_timesteps=args.bias_from)
     written += figures.plot_value_bias(bias_curves, out) or []
     envs = sorted({env for _, env in groups})
     best = {env: max(entry["raw"][env] for entry in table.values() if env in entry["raw"]) for env in envs}
@@ -153,20 +162,20 @@ def plot(argv: list[str]) -> None:
                                                np.array(entry["taus"]), entry["improvements"], entry["of"], out,
                                                suffix=suffix, scale=entry["scale"])  # fmt: skip
     against_published = report.published_verdicts(groups, published, args.published_steps, args.published_at)
-    raw_bias = figures.value_bias_curves(runs, args.max_timesteps, key="mean", min_timesteps=args.bias_from)
+    raw_bias = value_bias_curves(runs, args.max_timesteps, key="mean", min_timesteps=args.bias_from)
     bias_improvements = report.value_bias_statistics(bias_curves, runs, args.of, args.verdicts, args.bias_from)
     # summary.md, section by section in this order (an empty section is left out); rebuild_runs reads its tables back
     sections = {
         "runs": f"Runs: {', '.join(report.shown(folder, out) for folder in args.folders)} ({len(runs)} runs)"
         + report.budget_line(found, args.max_timesteps),
-        "scores": figures.scores_markdown(table, args.last_steps, flops or None),
+        "scores": tables.scores_markdown(table, args.last_steps, flops or None),
         "published": report.published_markdown(against_published, args.published_steps, args.published_at)
         if against_published
         else "",
         "rliable": report.statistics_markdown(stats),
         "rliable_fixed_scale": report.statistics_markdown(fixed),
-        "returns": f"{RETURNS_TITLE}:\n\n{figures.returns_markdown(groups, args.steps)}",
-        "value_bias": figures.value_bias_markdown(bias_curves, raw_bias),
+        "returns": f"{RETURNS_TITLE}:\n\n{tables.returns_markdown(groups, args.steps)}",
+        "value_bias": tables.value_bias_markdown(bias_curves, raw_bias),
         "value_bias_improvements": bias_improvements.pop("markdown", ""),
     }
     per_run, per_run_rows = report.per_run_scores(groups, bias_curves, args.last_steps, out)

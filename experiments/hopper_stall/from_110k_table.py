@@ -28,7 +28,8 @@ def stalled(row: dict) -> bool:
     return row["median_length"] < LENGTH_LINE and row["train/q_action_spread"] < SPREAD_LINE
 
 
-def read_run(folder: Path) -> list[dict]:
+def read_run(folder: Path, steps_read: tuple[int, ...] = STEPS) -> list[dict]:
+    """:return: the readouts of the run in ``folder`` at each of ``steps_read`` that has a checkpoint, in order"""
     rows = []
     with np.load(folder / "evaluations.npz") as data:
         evaluations = {int(t): float(r.mean()) for t, r in zip(data["timesteps"], data["results"])}
@@ -36,7 +37,7 @@ def read_run(folder: Path) -> list[dict]:
     newest = max(folder.glob("rl_model_replay_buffer_*_steps.pkl"), key=lambda p: int(p.name.split("_")[-2]))
     with open(newest, "rb") as file:
         buffer = pickle.load(file)
-    for steps in STEPS:
+    for steps in steps_read:
         model_path = folder / f"rl_model_{steps}_steps.zip"
         if not model_path.is_file() or steps > buffer.pos * buffer.n_envs:
             break
@@ -83,20 +84,23 @@ def main(runs: Path, out: Path) -> None:
         folder = runs / "Hopper-v4" / f"{label}-s0"
         if folder.is_dir():
             rows += read_run(folder)
-    judged = verdicts(rows)
+    write_tables(rows, verdicts(rows), out / "from_110k", "change")
+
+
+def write_tables(rows: list[dict], judged: dict[str, str], stem: Path, what: str) -> None:
+    """Write ``stem``.md (the readouts per run and checkpoint, then each run's verdict) and ``stem``.json."""
     header = ["run", "env step", "eval return", "median episode length (last 5K)", *KEYS, "stalled"]
     lines = ["| " + " | ".join(header) + " |", "|---" * len(header) + "|"]
     for row in rows:
         cells = [row["run"], str(row["steps"]), f"{row['eval']:.1f}", f"{row['median_length']:.0f}"]
         cells += [f"{row[key]:.3g}" for key in KEYS] + ["yes" if row["stalled"] else "no"]
         lines.append("| " + " | ".join(cells) + " |")
-    lines += ["", "| change | verdict (README.md's rule) |", "|---|---|"]
+    lines += ["", f"| {what} | verdict (README.md's rule) |", "|---|---|"]
     lines += [f"| {label} | {verdict} |" for label, verdict in judged.items()]
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "from_110k.json").write_text(json.dumps({"rows": rows, "verdicts": judged}, indent=1) + "\n")
-    (out / "from_110k.md").write_text("\n".join(lines) + "\n")
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    stem.with_suffix(".json").write_text(json.dumps({"rows": rows, "verdicts": judged}, indent=1) + "\n")
+    stem.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
-
 
 if __name__ == "__main__":
     main(Path(sys.argv[1]), Path(sys.argv[2]))

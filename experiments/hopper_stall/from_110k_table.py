@@ -77,13 +77,19 @@ def verdicts(rows: list[dict]) -> dict[str, str]:
     return out
 
 
-def main(runs: Path, out: Path) -> None:
+def read_runs(runs: Path, labels: tuple[str, ...], steps_read: tuple[int, ...]) -> list[dict]:
+    """:return: the readouts of every run ``runs/Hopper-v4/<label>-s0`` there is, label by label"""
     th.set_num_threads(1)
     rows = []
-    for label in LABELS:
+    for label in labels:
         folder = runs / "Hopper-v4" / f"{label}-s0"
         if folder.is_dir():
-            rows += read_run(folder)
+            rows += read_run(folder, steps_read)
+    return rows
+
+
+def main(runs: Path, out: Path) -> None:
+    rows = read_runs(runs, LABELS, STEPS)
     write_tables(rows, verdicts(rows), out / "from_110k", "change")
 
 

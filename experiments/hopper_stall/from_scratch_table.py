@@ -12,8 +12,7 @@ when the criterion is false at 20K and 25K where the unchanged run's is true at 
 import sys
 from pathlib import Path
 
-import torch as th
-from from_110k_table import read_run, write_tables
+from from_110k_table import read_runs, write_tables
 
 LABELS = ("unchanged", "ln-critic", "ln-actor", "dense", "actions-unmasked")
 STEPS = (15_000, 20_000, 25_000)
@@ -40,12 +39,7 @@ def verdicts(rows: list[dict]) -> dict[str, str]:
 
 
 def main(runs: Path, out: Path) -> None:
-    th.set_num_threads(1)
-    rows = []
-    for label in LABELS:
-        folder = runs / "Hopper-v4" / f"{label}-s0"
-        if folder.is_dir():
-            rows += read_run(folder, STEPS)
+    rows = read_runs(runs, LABELS, STEPS)
     write_tables(rows, verdicts(rows), out / "from_scratch", "variant")
 
 if __name__ == "__main__":

@@ -23,6 +23,7 @@ import pickle
 import re
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -119,10 +120,10 @@ def read_run(run: str) -> dict:
         model_blob = git_blob(commit, f"{STASH}/{run}/rl_model_{steps}_steps.zip")
         packed = git_blob(commit, f"{STASH}/{run}/rl_model_replay_buffer_{steps}_steps.pkl.xz")
         at = pickle.loads(lzma.decompress(packed))
-        model_path = Path(f"/tmp/how_often_{run}_{steps}.zip")
-        model_path.write_bytes(model_blob)
-        model = ALGORITHMS[run.split("-")[0]].load(model_path, device="cpu")
-        model_path.unlink()
+        with tempfile.TemporaryDirectory() as tmp:
+            model_path = Path(tmp) / "model.zip"
+            model_path.write_bytes(model_blob)
+            model = ALGORITHMS[run.split("-")[0]].load(model_path, device="cpu")
         th.manual_seed(0)
         value = spread(run, model, buffer_observations(at, steps, 2560, np.random.default_rng(0)))
         whole[steps] = {"median_length": median_length(at, steps), "train/q_action_spread": value}

@@ -11,7 +11,6 @@ same 2560 states of the buffer and at the same actor's actions.
 
 import json
 import lzma
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -20,27 +19,23 @@ import gymnasium as gym
 import numpy as np
 import torch as th
 from stable_baselines3.common.logger import configure
+from thresholds import STASH, git_blob, stashed_model
 
 from sb3_omnet import SAC20, OMNetSAC
 from sb3_omnet.analysis.diagnose import buffer_observations, model_diagnostics
 
-STASH = "3ba7340:experiments/hopper_125k/stash/omnet-s0"
-STEPS = 110_000
+COMMIT, RUN, STEPS = "3ba7340", "omnet-s0", 110_000  # the stalled checkpoint and its buffer (thresholds.py's)
 KEYS = ("train/q_action_spread", "train/q_grad_norm", "train/q_grad_cosine", "train/critic_dead_units_0",
         "train/critic_dead_units_1")  # fmt: skip
 
 
-def blob(path: str) -> bytes:
-    return subprocess.run(["git", "show", f"{STASH}/{path}"], capture_output=True, check=True).stdout
-
-
 def main(out: Path, gradient_steps: int = 100_000) -> None:
     th.set_num_threads(1)
-    with tempfile.TemporaryDirectory() as tmp:
-        model_path, buffer_path = Path(tmp) / "model.zip", Path(tmp) / "buffer.pkl"
-        model_path.write_bytes(blob(f"rl_model_{STEPS}_steps.zip"))
-        buffer_path.write_bytes(lzma.decompress(blob(f"rl_model_replay_buffer_{STEPS}_steps.pkl.xz")))
-        omnet = OMNetSAC.load(model_path, device="cpu")
+    omnet = stashed_model(COMMIT, RUN, STEPS, OMNetSAC)
+    packed = git_blob(COMMIT, f"{STASH}/{RUN}/rl_model_replay_buffer_{STEPS}_steps.pkl.xz")
+    with tempfile.TemporaryDirectory() as tmp:  # SB3's load_replay_buffer reads a file
+        buffer_path = Path(tmp) / "buffer.pkl"
+        buffer_path.write_bytes(lzma.decompress(packed))
         dense = SAC20("MlpPolicy", gym.make("Hopper-v4"), learning_starts=0, gradient_steps=20, batch_size=256,
                       policy_delay=gradient_steps + 1, ent_coef=float(omnet._ent_coef()), seed=0, device="cpu",
                       policy_kwargs=dict(init="xavier", n_critics=2, net_arch=[256, 256]))  # fmt: skip
@@ -61,6 +56,7 @@ def main(out: Path, gradient_steps: int = 100_000) -> None:
         print(json.dumps(rows[-1]), flush=True)
     header = ["critic", "gradient steps on the buffer", *KEYS]
     lines = ["| " + " | ".join(header) + " |", "|---" * len(header) + "|"]
+
     def cells(values: dict) -> str:
         return " | ".join(f"{values[k]:.3g}" for k in KEYS)
 

@@ -108,5 +108,6 @@ def write_tables(rows: list[dict], judged: dict[str, str], stem: Path, what: str
     stem.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
+
 if __name__ == "__main__":
     main(Path(sys.argv[1]), Path(sys.argv[2]))

@@ -42,5 +42,6 @@ def main(runs: Path, out: Path) -> None:
     rows = read_runs(runs, LABELS, STEPS)
     write_tables(rows, verdicts(rows), out / "from_scratch", "variant")
 
+
 if __name__ == "__main__":
     main(Path(sys.argv[1]), Path(sys.argv[2]))

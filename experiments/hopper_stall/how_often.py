@@ -18,18 +18,16 @@ every committed Hopper-v4 run whose episodes are committed: issue 58's nine 125K
 
 import csv
 import json
-import lzma
-import pickle
 import re
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import torch as th
 from stable_baselines3 import SAC
-from thresholds import STASH, git_blob, median_length
+from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
+from thresholds import STASH, median_length, stashed_buffer, stashed_model
 
 from sb3_omnet import SAC20, OMNetSAC
 from sb3_omnet.analysis.diagnose import buffer_observations
@@ -39,7 +37,7 @@ RUNS = tuple(f"{algo}-s{seed}" for algo in ("omnet", "sac20", "sac") for seed in
 N, SAVE_FREQ, MAX_EPISODE = 125_000, 5_000, 1_000
 STEPS = tuple(range(15_000, N + 1, 5_000))
 LENGTH_LINE, SPREAD_LINE = 300, 0.5  # the criterion's thresholds (README.md)
-ALGORITHMS = {"omnet": OMNetSAC, "sac20": SAC20, "sac": SAC}
+ALGORITHMS: dict[str, type[OffPolicyAlgorithm]] = {"omnet": OMNetSAC, "sac20": SAC20, "sac": SAC}
 
 
 class _TwoQ(th.nn.Module):
@@ -100,8 +98,7 @@ def read_run(run: str) -> dict:
     newest, buffer = 0, None
     if checkpoints:
         newest = max(checkpoints)
-        packed = git_blob(checkpoints[newest], f"{STASH}/{run}/rl_model_replay_buffer_{newest}_steps.pkl.xz")
-        buffer = pickle.loads(lzma.decompress(packed))
+        buffer = stashed_buffer(checkpoints[newest], run, newest)
     overlap = ends[ends <= newest]
     if buffer is not None and len(overlap):
         buffer_ends = np.flatnonzero(buffer.dones[start:newest, 0] > 0) + start + 1
@@ -117,13 +114,8 @@ def read_run(run: str) -> dict:
             medians[steps] = None
     whole = {}
     for steps, commit in checkpoints.items():
-        model_blob = git_blob(commit, f"{STASH}/{run}/rl_model_{steps}_steps.zip")
-        packed = git_blob(commit, f"{STASH}/{run}/rl_model_replay_buffer_{steps}_steps.pkl.xz")
-        at = pickle.loads(lzma.decompress(packed))
-        with tempfile.TemporaryDirectory() as tmp:
-            model_path = Path(tmp) / "model.zip"
-            model_path.write_bytes(model_blob)
-            model = ALGORITHMS[run.split("-")[0]].load(model_path, device="cpu")
+        at = stashed_buffer(commit, run, steps)
+        model = stashed_model(commit, run, steps, ALGORITHMS[run.split("-")[0]])
         th.manual_seed(0)
         value = spread(run, model, buffer_observations(at, steps, 2560, np.random.default_rng(0)))
         whole[steps] = {"median_length": median_length(at, steps), "train/q_action_spread": value}

@@ -15,9 +15,11 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
+from typing import TypeVar
 
 import numpy as np
 import torch as th
+from stable_baselines3.common.base_class import BaseAlgorithm
 
 from sb3_omnet import SAC20, OMNetSAC
 from sb3_omnet.analysis.diagnose import buffer_observations, model_diagnostics, one_step_probe
@@ -31,12 +33,26 @@ CHECKPOINTS = [
     ("sac20-s2", 15000, "653d3ad"), ("sac20-s0", 25000, "b559e21"), ("sac20-s0", 30000, "611e392"),
     ("sac20-s2", 30000, "7db82da"), ("sac20-s1", 45000, "9cd0299"), ("sac20-s0", 80000, "28fa707"),
 ]  # fmt: skip
+Model = TypeVar("Model", bound=BaseAlgorithm)
 KEYS = ("train/q_action_spread", "train/q_grad_norm", "train/q_grad_cosine", "train/entropy", "train/ent_coef",
         "train/critic_dead_units_0", "probe/return_change", "probe/q_change")  # fmt: skip
 
 
 def git_blob(commit: str, path: str) -> bytes:
     return subprocess.run(["git", "show", f"{commit}:{path}"], capture_output=True, check=True).stdout
+
+
+def stashed_buffer(commit: str, run: str, steps: int):
+    """:return: the replay buffer of ``run`` at ``steps`` env steps, as the stash of ``commit`` holds it"""
+    return pickle.loads(lzma.decompress(git_blob(commit, f"{STASH}/{run}/rl_model_replay_buffer_{steps}_steps.pkl.xz")))
+
+
+def stashed_model(commit: str, run: str, steps: int, algorithm: type[Model]) -> Model:
+    """:return: the model of ``run`` at ``steps`` env steps, as the stash of ``commit`` holds it, loaded on the CPU"""
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "model.zip"
+        path.write_bytes(git_blob(commit, f"{STASH}/{run}/rl_model_{steps}_steps.zip"))
+        return algorithm.load(path, device="cpu")
 
 
 def median_length(buffer, steps: int, window: int = 5000) -> float:
@@ -53,12 +69,7 @@ def main(out: Path) -> None:
     evaluations = {}
     for run, steps, commit in CHECKPOINTS:
         algorithm = OMNetSAC if run.startswith("omnet") else SAC20
-        with tempfile.TemporaryDirectory() as tmp:
-            model_path = Path(tmp) / "model.zip"
-            model_path.write_bytes(git_blob(commit, f"{STASH}/{run}/rl_model_{steps}_steps.zip"))
-            packed = git_blob(commit, f"{STASH}/{run}/rl_model_replay_buffer_{steps}_steps.pkl.xz")
-            buffer = pickle.loads(lzma.decompress(packed))
-            model = algorithm.load(model_path, device="cpu")
+        model, buffer = stashed_model(commit, run, steps, algorithm), stashed_buffer(commit, run, steps)
         if run not in evaluations:
             with np.load(f"{STASH}/{run}/evaluations.npz") as data:
                 evaluations[run] = {int(t): float(r.mean()) for t, r in zip(data["timesteps"], data["results"])}

@@ -106,3 +106,12 @@ def test_a_variant_avoids_the_stall_only_where_the_unchanged_run_stalls_at_20k_a
     judged = scratch.verdicts(hopping + hops)
     assert judged["unchanged"].startswith("not stalled at both")
     assert judged["dense"].startswith("not judged")
+
+
+def test_a_run_started_but_not_yet_at_its_first_buffer_checkpoint_gives_no_rows(scripts, tmp_path):
+    _, from_110k, _ = scripts
+    runs = tmp_path / "runs"
+    (runs / "Hopper-v4" / "ln-actor-s0").mkdir(parents=True)
+    (runs / "Hopper-v4" / "ln-actor-s0" / "rl_model_5000_steps.zip").write_bytes(b"")  # saved at learning_starts
+    assert from_110k.read_run(runs / "Hopper-v4" / "ln-actor-s0") == []
+    assert from_110k.read_runs(runs, ("unchanged", "ln-actor"), (15_000,)) == []

@@ -30,11 +30,14 @@ def stalled(row: dict) -> bool:
 
 def read_run(folder: Path, steps_read: tuple[int, ...] = STEPS) -> list[dict]:
     """:return: the readouts of the run in ``folder`` at each of ``steps_read`` that has a checkpoint, in order"""
-    rows = []
+    rows: list[dict] = []
+    # the checkpoints keep only the newest buffer; it holds every earlier one (append-only, it never wraps)
+    buffers = list(folder.glob("rl_model_replay_buffer_*_steps.pkl"))
+    if not buffers or not (folder / "evaluations.npz").is_file():  # a run started, not yet at its first checkpoint
+        return rows
     with np.load(folder / "evaluations.npz") as data:
         evaluations = {int(t): float(r.mean()) for t, r in zip(data["timesteps"], data["results"])}
-    # the checkpoints keep only the newest buffer; it holds every earlier one (append-only, it never wraps)
-    newest = max(folder.glob("rl_model_replay_buffer_*_steps.pkl"), key=lambda p: int(p.name.split("_")[-2]))
+    newest = max(buffers, key=lambda p: int(p.name.split("_")[-2]))
     with open(newest, "rb") as file:
         buffer = pickle.load(file)
     for steps in steps_read:

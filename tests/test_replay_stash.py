@@ -112,19 +112,3 @@ def test_a_stash_of_another_run_is_refused(stashed):
         append_chunk(other, driver.STASH / ENV / "omnet-s3" / "buffer", ENV, 3)
     with pytest.raises(StashError, match="a stash of"):
         append_chunk(at_300, driver.STASH / ENV / "omnet-s3" / "buffer", ENV, 4)
-
-
-def test_another_experiments_stash_goes_where_into_says_and_is_whole_at_its_budget(stashed, tmp_path, capsys):
-    runs, driver, _, _, _ = stashed
-    into = tmp_path / "other_stash"
-    driver.main(["stash", str(runs), ENV, "omnet-s3", "--into", str(into), "--budget", "450"])
-    assert "complete" in capsys.readouterr().out
-    folder = into / ENV / "omnet-s3"
-    assert (folder / "evaluations.npz").is_file() and not list(folder.glob("rl_model_*")) and not (folder / "buffer").exists()
-    driver.main(["stash", str(runs), ENV, "omnet-s3", "--into", str(into), "--budget", "600"])  # 450 of 600: resumable
-    assert "chunk_0000000_0000450.npz" in capsys.readouterr().out
-    assert [p.name for p in folder.glob("rl_model_*_steps.zip")] == ["rl_model_450_steps.zip"]
-    assert [p.name for p in (driver.STASH / ENV).iterdir()] == ["omnet-s3"]  # the default stash is left as it was
-    with pytest.raises(SystemExit):
-        driver.main(["stash", str(runs), ENV, "omnet-s3", "--budget", "0"])
-    assert "--budget 0: a run's budget is a positive number" in capsys.readouterr().err

@@ -10,9 +10,6 @@ folder that run.sh resumes from, its buffer rebuilt and checked bit for bit agai
 
     python experiments/mujoco_125k/stash.py stash RUNS ENV omnet-s0 sac20-s0 ...
     python experiments/mujoco_125k/stash.py unstash RUNS ENV omnet-s0 sac20-s0 ...
-
-Another experiment's runs from scratch stash the same way with ``--into DIR --budget N`` (their stash folder, their
-env-step budget; issue 71's runs of experiments/hopper_stall).
 """
 
 import argparse
@@ -57,13 +54,12 @@ def relative_config(text: str, runs: Path) -> str:
     return ABSOLUTE.sub(shorten, text)
 
 
-def complete(folder: Path, budget: int | None = None) -> bool:
-    """:return: whether the run in ``folder`` was evaluated at ``budget`` env steps (default: BUDGET)"""
+def complete(folder: Path) -> bool:
     path = folder / "evaluations.npz"
     if not path.is_file():
         return False
     with np.load(path) as data:
-        return bool(data["timesteps"].max() >= (budget or BUDGET))
+        return bool(data["timesteps"].max() >= BUDGET)
 
 
 def _copy_analysis(folder: Path, out: Path, env: str, runs: Path) -> None:
@@ -79,16 +75,12 @@ def _copy_analysis(folder: Path, out: Path, env: str, runs: Path) -> None:
             (config / name).write_text(relative_config((config / name).read_text(), runs))
 
 
-def stash(runs: Path, env: str, run: str, into: Path | None = None, budget: int | None = None) -> str:
-    """Stash the run ``runs/env/run`` into ``into/env/run`` (default: STASH), whole when it reached ``budget``.
-
-    :return: what was stashed, in one line
-    """
-    folder, out = runs / env / run, (into or STASH) / env / run
+def stash(runs: Path, env: str, run: str) -> str:
+    folder, out = runs / env / run, STASH / env / run
     if not folder.is_dir():
         raise SystemExit(f"{folder}: no such run folder")
     out.mkdir(parents=True, exist_ok=True)
-    if complete(folder, budget):
+    if complete(folder):
         for old in [*out.glob("rl_model_*_steps.zip"), *out.glob("buffer")]:
             shutil.rmtree(old) if old.is_dir() else old.unlink()
         _copy_analysis(folder, out, env, runs)
@@ -109,12 +101,8 @@ def stash(runs: Path, env: str, run: str, into: Path | None = None, budget: int 
     return f"{run}: {model.name}, buffer chunk {chunk.name if chunk else '(none new)'} -> {out}"
 
 
-def unstash(runs: Path, env: str, run: str, into: Path | None = None) -> str:
-    """Put the stash ``into/env/run`` (default: STASH) back as the run folder ``runs/env/run``.
-
-    :return: what was put back, in one line
-    """
-    stashed, folder = (into or STASH) / env / run, runs / env / run
+def unstash(runs: Path, env: str, run: str) -> str:
+    stashed, folder = STASH / env / run, runs / env / run
     if not stashed.is_dir():
         raise SystemExit(f"{stashed}: no such stash")
     models = sorted(stashed.glob("rl_model_*_steps.zip"))
@@ -136,19 +124,12 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("what", choices=("stash", "unstash"))
     parser.add_argument("runs", type=Path, help="the run folders' root, as given to run.sh")
-    parser.add_argument("env", help="the env id: Walker2d-v4 or Ant-v4 here")
+    parser.add_argument("env", help="Walker2d-v4 or Ant-v4")
     parser.add_argument("run", nargs="+", help="<ALGO>-s<SEED>")
-    parser.add_argument("--into", type=Path, default=STASH, help="the stash folder (default: this folder's stash/)")
-    parser.add_argument("--budget", type=int, default=BUDGET, help=f"env steps of a complete run (default: {BUDGET})")
     args = parser.parse_args(argv)
-    if args.budget <= 0:
-        parser.error(f"--budget {args.budget}: a run's budget is a positive number of env steps")
     for run in args.run:
         try:
-            if args.what == "stash":
-                print(stash(args.runs, args.env, run, args.into, args.budget), flush=True)
-            else:
-                print(unstash(args.runs, args.env, run, args.into), flush=True)
+            print((stash if args.what == "stash" else unstash)(args.runs, args.env, run), flush=True)
         except StashError as error:
             sys.exit(f"{run}: {error}")
 

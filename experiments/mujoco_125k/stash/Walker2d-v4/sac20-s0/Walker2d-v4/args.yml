@@ -68,7 +68,7 @@
   - - track
     - false
   - - trained_agent
-    - ''
+    - RUNS/Walker2d-v4/sac20-s0/rl_model_40000_steps.zip
   - - trial_id
     - null
   - - truncate_last_trajectory
